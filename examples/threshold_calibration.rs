@@ -17,11 +17,66 @@ use machdiag::featureplot::{
     Baseline, BearingAnalysis, BearingKinematics, SpectralMethod, SyntheticBearing,
     DEFAULT_THRESHOLD, RESIDUAL_THRESHOLD,
 };
+use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, CALIBRATED};
+use machdiag::featureplot::preprocess::decimate;
+use machdiag::featureplot::FaultKind;
 use machdiag::plot::{write_svg, BarPlot, Panel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde_json::json;
+
+/// The fused pipeline's scores of one healthy record: method-major, then inner race, outer
+/// race, ball (envelope of the whole whitened band, envelope of the kurtogram band).
+fn pipeline_scores(signal: &[f64], fs: f64, bearing: BearingKinematics, shaft: f64) -> Vec<[f64; 6]> {
+    let mut d = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft));
+    d.feature_plot = false;
+    match d.run(signal, fs) {
+        Ok(r) => {
+            let mut out = [0.0; 6];
+            for (m, method) in [Method::EnvelopeWhitened, Method::EnvelopeKurtogram].iter().enumerate() {
+                let ev = r.methods.iter().find(|e| e.method == *method).expect("method ran");
+                for (k, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball].iter().enumerate() {
+                    out[3 * m + k] = ev.fault(*kind).map_or(0.0, |f| f.score);
+                }
+            }
+            vec![out]
+        }
+        Err(_) => Vec::new(),
+    }
+}
+
+/// The real healthy baseline (CWRU normal, both channels) when `MACHDIAG_CWRU_DIR` or
+/// `../shared/data/cwru` holds it: whole, decimated to 12 kHz, and cut into 1 s and 0.1 s
+/// pieces.
+fn real_healthy() -> Vec<[f64; 6]> {
+    let dir = machdiag::input::cwru_dir();
+    let mut out = Vec::new();
+    for name in ["cwru_normal48k_0hp_097", "cwru_normal48k_0hp_097_fe"] {
+        let path = dir.join(format!("{name}.f32"));
+        let Ok(rec) = machdiag::input::read(
+            &path,
+            machdiag::input::Format::F32,
+            &machdiag::input::Selection::default(),
+        ) else {
+            continue;
+        };
+        let x = rec.samples;
+        let shaft = 1796.0 / 60.0;
+        let bearing = BearingKinematics::skf_6205();
+        let low = decimate(&x, 4).expect("long record");
+        for (sig, fs) in [(x.as_slice(), 48_000.0), (low.as_slice(), 12_000.0)] {
+            out.extend(pipeline_scores(sig, fs, bearing, shaft));
+            for len_s in [1.0, 0.1] {
+                let n = (len_s * fs) as usize;
+                for piece in sig.chunks_exact(n).take(20) {
+                    out.extend(pipeline_scores(piece, fs, bearing, shaft));
+                }
+            }
+        }
+    }
+    out
+}
 
 /// The indicators of one healthy record: `[feature plot, envelope, Welch, residual feature
 /// plot against a second healthy record of the same machine]`, each with one
@@ -85,6 +140,32 @@ fn record(seed: u64) -> [Vec<f64>; 4] {
         .map(|r| values(&r.diagnosis))
         .unwrap_or_default();
     [fp, env, psd, residual]
+}
+
+fn synthetic_pipeline(seed: u64) -> Vec<[f64; 6]> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let bearings = [
+        BearingKinematics::mb_er16k(),
+        BearingKinematics::skf_6205(),
+        BearingKinematics::skf_6203(),
+    ];
+    let rates = [12_000.0, 25_600.0, 48_000.0, 76_800.0, 96_000.0];
+    let bearing = bearings[rng.random_range(0..3)];
+    let fs = rates[rng.random_range(0..rates.len())];
+    let shaft = rng.random_range(10.0..60.0);
+    let duration = rng.random_range(0.1..5.0);
+    let mut s = SyntheticBearing::new(bearing, shaft, fs, duration).with_seed(seed ^ 0x9e37_79b9);
+    s.shaft_harmonics = (0..5).map(|_| rng.random_range(0.0..0.5)).collect();
+    s.lines = vec![(
+        rng.random_range(20.0..(0.4 * fs).min(2_000.0)),
+        rng.random_range(0.0..0.3),
+    )];
+    s.noise_std = rng.random_range(0.05..0.5);
+    if rng.random::<bool>() {
+        s.random_impacts = Some((rng.random_range(2.0..300.0), rng.random_range(0.1..2.0)));
+    }
+    let signal = s.generate().expect("valid synthetic settings");
+    pipeline_scores(&signal, fs, bearing, shaft)
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -169,9 +250,52 @@ fn main() {
         eprintln!("error: {e}");
         std::process::exit(2)
     });
+    // The fused pipeline's envelope methods: per method and fault, the largest healthy score.
+    let synthetic: Vec<[f64; 6]> = (0..records as u64)
+        .into_par_iter()
+        .flat_map(synthetic_pipeline)
+        .collect();
+    let real = real_healthy();
+    let names = [
+        "envelope_whitened inner_race",
+        "envelope_whitened outer_race",
+        "envelope_whitened ball",
+        "envelope_kurtogram inner_race",
+        "envelope_kurtogram outer_race",
+        "envelope_kurtogram ball",
+    ];
+    let current = [CALIBRATED.envelope_whitened, CALIBRATED.envelope_kurtogram].concat();
+    let mut prow = Vec::new();
+    let mut pipeline = serde_json::Map::new();
+    for (i, name) in names.iter().enumerate() {
+        let max_syn = synthetic.iter().map(|r| r[i]).fold(0.0, f64::max);
+        let max_real = real.iter().map(|r| r[i]).fold(0.0, f64::max);
+        let largest = max_syn.max(max_real);
+        let proposed = (1.25 * largest).ceil();
+        prow.push(vec![
+            name.to_string(),
+            synthetic.len().to_string(),
+            format!("{max_syn:.2}"),
+            real.len().to_string(),
+            format!("{max_real:.2}"),
+            format!("{proposed}"),
+            format!("{}", current[i]),
+        ]);
+        pipeline.insert(
+            name.to_string(),
+            json!({"synthetic_records": synthetic.len(), "synthetic_max": max_syn,
+                "real_records": real.len(), "real_max": max_real, "rule_1_25x_ceil": proposed,
+                "threshold": current[i]}),
+        );
+    }
+    println!();
+    print_table(
+        &["pipeline method / fault", "synthetic", "max", "real healthy", "max", "1.25 x max, ceil", "threshold"],
+        &prow,
+    );
     let json = opts.write_json(
         "threshold_calibration.json",
-        &json!({"records": records, "methods": summary}),
+        &json!({"records": records, "methods": summary, "pipeline": pipeline}),
     );
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -60,6 +60,8 @@ pub mod feature_plot;
 pub mod features;
 mod kernel;
 pub mod kinematics;
+pub mod methods;
+pub mod pipeline;
 pub mod preprocess;
 pub mod spectral;
 pub mod synthetic;

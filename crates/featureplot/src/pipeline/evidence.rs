@@ -1,0 +1,73 @@
+//! Evidence: what each method found, per fault, on its own calibrated scale.
+
+use crate::diagnosis::FaultKind;
+use crate::methods::envelope::LineEvidence;
+
+/// The methods that give evidence.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Method {
+    /// Squared envelope spectrum of the cepstrum-prewhitened signal, whole band.
+    EnvelopeWhitened,
+    /// Squared envelope spectrum of the prewhitened signal in the kurtogram's band.
+    EnvelopeKurtogram,
+    /// The dissertation's frequency feature plot of the prewhitened, rectified signal.
+    FeaturePlot,
+}
+
+impl Method {
+    /// The snake-case name used in JSON and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::EnvelopeWhitened => "envelope_whitened",
+            Method::EnvelopeKurtogram => "envelope_kurtogram",
+            Method::FeaturePlot => "feature_plot",
+        }
+    }
+
+    /// Every method, in the order the pipeline runs them.
+    pub const ALL: [Method; 3] = [
+        Method::EnvelopeWhitened,
+        Method::EnvelopeKurtogram,
+        Method::FeaturePlot,
+    ];
+}
+
+/// One fault's evidence from one method.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct MethodFault {
+    /// The fault.
+    pub kind: FaultKind,
+    /// The method's score (bits for the envelope methods, the robust indicator for the
+    /// feature plot).
+    pub score: f64,
+    /// The method's threshold for this fault, calibrated on healthy records only.
+    pub threshold: f64,
+    /// score / threshold: ≥ 1 is a detection.
+    pub margin: f64,
+    /// Where the fault's fundamental was found (Hz).
+    pub fundamental_hz: f64,
+    /// The lines behind an envelope score (empty for the feature plot).
+    pub lines: Vec<LineEvidence>,
+}
+
+/// Everything one method found.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct MethodEvidence {
+    /// The method.
+    pub method: Method,
+    /// The demodulated band (Hz), for the envelope methods.
+    pub band_hz: Option<(f64, f64)>,
+    /// One entry per bearing fault.
+    pub faults: Vec<MethodFault>,
+}
+
+impl MethodEvidence {
+    /// The evidence for one fault.
+    pub fn fault(&self, kind: FaultKind) -> Option<&MethodFault> {
+        self.faults.iter().find(|f| f.kind == kind)
+    }
+}

@@ -1,0 +1,409 @@
+//! The diagnosis of a bearing from a real recording: methods → evidence → decision.
+//!
+//! 1. *Check the signal*: a constant (or all-zero) record is a dead sensor, `no_signal`.
+//! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is refined from the shaft
+//!    harmonics within the given uncertainty; fault lines are then searched within the slip
+//!    of the rolling elements around the refined speed's fault frequencies.
+//! 3. *Prewhitening*: the cepstrum prewhitened signal, X(f)/|X(f)| (Borghesani et al.,
+//!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
+//!    and equalises resonances, leaving the impulsive part.
+//! 4. *Methods* ([`crate::methods`]): the squared envelope spectrum of the whole
+//!    prewhitened band; the squared envelope spectrum of the band the fast kurtogram of the
+//!    prewhitened signal selects (at least 4.5 × the highest fault frequency wide, so that
+//!    three harmonics and their sidebands pass); and the dissertation's feature plot.
+//!    Each gives a score per fault ([`evidence`]).
+//! 5. *Decision* ([`decision`]): per-method thresholds calibrated on healthy records only;
+//!    the largest margin wins; `multiple` only with support of its own.
+//!
+//! ```
+//! use featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
+//! use featureplot::{BearingKinematics, FaultKind, SyntheticBearing, Verdict};
+//!
+//! let bearing = BearingKinematics::skf_6205();
+//! let signal = SyntheticBearing::new(bearing, 29.95, 12_000.0, 2.0)
+//!     .with_fault(FaultKind::OuterRace, 2.0)
+//!     .with_seed(3)
+//!     .generate()
+//!     .unwrap();
+//! // The nominal speed 2 % off: the refinement finds the true one.
+//! let d = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(29.95 * 1.02))
+//!     .run(&signal, 12_000.0)
+//!     .unwrap();
+//! assert_eq!(d.decision.verdict, Verdict::OuterRace);
+//! assert!(d.decision.margin > 1.0);
+//! ```
+
+pub mod decision;
+pub mod evidence;
+
+use crate::analysis::{AnalysisResult, BearingAnalysis};
+use crate::diagnosis::{FaultKind, Verdict};
+use crate::error::FeatureError;
+use crate::kinematics::{BearingKinematics, FaultFrequencies};
+use crate::methods::envelope::{
+    explained_intervals, score_fault, squared_envelope, CombSearch, EnvelopeSpectrum,
+};
+use crate::methods::kurtogram::{kurtogram, max_level, Kurtogram, KurtogramBand};
+use crate::methods::speed::{refine_shaft_speed, SpeedEstimate};
+use crate::preprocess::whiten;
+
+pub use decision::{decide, Decision, FaultDecision, Thresholds, CALIBRATED};
+pub use evidence::{Method, MethodEvidence, MethodFault};
+
+/// Relative slip of the rolling elements searched around each fault frequency (1–2 % in
+/// practice: Randall & Antoni 2011).
+pub const SLIP: f64 = 0.02;
+
+/// Default relative uncertainty of a nominal speed.
+pub const SPEED_UNCERTAINTY: f64 = 0.02;
+
+/// Width of the kurtogram's band relative to the highest fault frequency searched.
+pub const MIN_BAND_FACTOR: f64 = 4.5;
+
+/// What is known of the shaft speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum ShaftSpeed {
+    /// A nominal speed (Hz) with a relative uncertainty.
+    Nominal {
+        /// Shaft frequency (Hz).
+        hz: f64,
+        /// Relative uncertainty (e.g. 0.03).
+        uncertainty: f64,
+    },
+    /// Only a range (Hz): the tacholess case.
+    Range {
+        /// Lowest shaft frequency (Hz).
+        low_hz: f64,
+        /// Highest shaft frequency (Hz).
+        high_hz: f64,
+    },
+}
+
+impl ShaftSpeed {
+    /// A nominal speed with the default uncertainty ([`SPEED_UNCERTAINTY`]).
+    pub fn nominal(hz: f64) -> Self {
+        ShaftSpeed::Nominal {
+            hz,
+            uncertainty: SPEED_UNCERTAINTY,
+        }
+    }
+
+    /// The range of shaft frequencies (Hz).
+    pub fn range_hz(&self) -> (f64, f64) {
+        match *self {
+            ShaftSpeed::Nominal { hz, uncertainty } => (hz * (1.0 - uncertainty), hz * (1.0 + uncertainty)),
+            ShaftSpeed::Range { low_hz, high_hz } => (low_hz, high_hz),
+        }
+    }
+
+    /// The centre of the range (Hz).
+    pub fn center_hz(&self) -> f64 {
+        match *self {
+            ShaftSpeed::Nominal { hz, .. } => hz,
+            ShaftSpeed::Range { low_hz, high_hz } => 0.5 * (low_hz + high_hz),
+        }
+    }
+
+    fn check(&self) -> Result<(), FeatureError> {
+        match *self {
+            ShaftSpeed::Nominal { hz, uncertainty } => {
+                if !(hz > 0.0 && hz.is_finite()) {
+                    return Err(FeatureError::InvalidSetting {
+                        name: "shaft speed (Hz)",
+                        value: hz,
+                        range: "(0, ∞)",
+                    });
+                }
+                if !(0.0..0.5).contains(&uncertainty) {
+                    return Err(FeatureError::InvalidSetting {
+                        name: "speed uncertainty",
+                        value: uncertainty,
+                        range: "[0, 0.5)",
+                    });
+                }
+            }
+            ShaftSpeed::Range { low_hz, high_hz } => {
+                if !(low_hz > 0.0 && high_hz >= low_hz && high_hz.is_finite()) {
+                    return Err(FeatureError::InvalidBand { low_hz, high_hz });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Settings of the pipeline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingDiagnosis {
+    /// Bearing geometry.
+    pub kinematics: BearingKinematics,
+    /// What is known of the speed.
+    pub speed: ShaftSpeed,
+    /// Relative slip searched around each fault frequency.
+    pub slip: f64,
+    /// The thresholds.
+    pub thresholds: Thresholds,
+    /// Whether the feature plot is one of the methods.
+    pub feature_plot: bool,
+}
+
+/// Everything the pipeline found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagnosisReport {
+    /// The speed refinement.
+    pub speed: SpeedEstimate,
+    /// The shaft frequency the fault frequencies are centred on (Hz).
+    pub shaft_hz: f64,
+    /// Fault frequencies at that speed.
+    pub fault_frequencies: FaultFrequencies,
+    /// The kurtogram of the prewhitened signal.
+    pub kurtogram: Kurtogram,
+    /// Its selected band.
+    pub band: KurtogramBand,
+    /// The kurtogram band's squared envelope spectrum (the figure's main panel).
+    pub envelope: EnvelopeSpectrum,
+    /// The whole-band squared envelope spectrum.
+    pub envelope_whitened: EnvelopeSpectrum,
+    /// The evidence of each method.
+    pub methods: Vec<MethodEvidence>,
+    /// The feature plot's own result, when it ran.
+    pub feature_plot: Option<AnalysisResult>,
+    /// Why the feature plot did not run (a record too short for its regions, ...).
+    pub feature_plot_skipped: Option<String>,
+    /// The decision.
+    pub decision: Decision,
+}
+
+/// A dead or constant sensor: no diagnosis is possible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoSignal {
+    /// The record's standard deviation.
+    pub std_dev: f64,
+    /// Its mean.
+    pub mean: f64,
+}
+
+impl BearingDiagnosis {
+    /// The pipeline with the calibrated thresholds, [`SLIP`] and the feature plot on.
+    pub fn new(kinematics: BearingKinematics, speed: ShaftSpeed) -> Self {
+        Self {
+            kinematics,
+            speed,
+            slip: SLIP,
+            thresholds: CALIBRATED,
+            feature_plot: true,
+        }
+    }
+
+    /// Whether `signal` carries no vibration (constant within rounding): `Some` with its
+    /// statistics for a dead sensor.
+    pub fn no_signal(signal: &[f64]) -> Option<NoSignal> {
+        if signal.is_empty() {
+            return None;
+        }
+        let n = signal.len() as f64;
+        let mean = signal.iter().sum::<f64>() / n;
+        let var = signal.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+        let sd = var.sqrt();
+        (sd <= 1e-9 * mean.abs().max(f64::MIN_POSITIVE) || sd == 0.0).then_some(NoSignal {
+            std_dev: sd,
+            mean,
+        })
+    }
+
+    fn searches(&self, shaft: (f64, f64), f: &FaultFrequencies) -> Vec<CombSearch> {
+        let fr = f.shaft_hz;
+        [
+            (FaultKind::InnerRace, f.bpfi_hz),
+            (FaultKind::OuterRace, f.bpfo_hz),
+            (FaultKind::Ball, f.ball_fault_hz),
+        ]
+        .into_iter()
+        .map(|(kind, hz)| {
+            let order = hz / fr;
+            CombSearch {
+                kind,
+                fundamental_hz: (
+                    order * shaft.0 * (1.0 - self.slip),
+                    order * shaft.1 * (1.0 + self.slip),
+                ),
+                shaft_ratio: 1.0 / order,
+                cage_ratio: f.ftf_hz / hz,
+            }
+        })
+        .collect()
+    }
+
+    /// Runs the pipeline on `signal` sampled at `fs`.
+    ///
+    /// # Errors
+    ///
+    /// Input errors (non-finite samples, fs ≤ 0, fewer than 256 samples),
+    /// [`FeatureError::InvalidSetting`] for a bad speed, [`FeatureError::AboveNyquist`] when
+    /// the fault frequencies do not fit below f_s/2, and [`FeatureError::InvalidSetting`]
+    /// named "signal" for a constant signal (check with [`BearingDiagnosis::no_signal`]
+    /// first to report it as such).
+    pub fn run(&self, signal: &[f64], fs: f64) -> Result<DiagnosisReport, FeatureError> {
+        FeatureError::check_fs(fs)?;
+        FeatureError::check_finite(signal)?;
+        self.speed.check()?;
+        if signal.len() < 256 {
+            return Err(FeatureError::SignalTooShort {
+                len: signal.len(),
+                min: 256,
+            });
+        }
+        if let Some(dead) = Self::no_signal(signal) {
+            return Err(FeatureError::InvalidSetting {
+                name: "signal standard deviation (constant signal: check the sensor)",
+                value: dead.std_dev,
+                range: "> 0",
+            });
+        }
+        let nyquist = fs / 2.0;
+        let (lo, hi) = self.speed.range_hz();
+        // 2. Speed.
+        let speed = refine_shaft_speed(signal, fs, lo, hi.min(0.999 * nyquist))?;
+        // The shaft-harmonic estimate is reported; the fault combs search the whole speed
+        // range themselves (the fault-line comb over a fine speed grid), because shaft
+        // harmonics can be masked or mimicked by electrical lines near them.
+        let shaft = self.speed.center_hz();
+        let shaft_range = (lo, hi);
+        let freqs = self.kinematics.fault_frequencies(shaft)?;
+        let searches = self.searches(shaft_range, &freqs);
+        let f_max = searches
+            .iter()
+            .map(|s| s.fundamental_hz.1)
+            .fold(0.0, f64::max);
+        if f_max >= nyquist {
+            return Err(FeatureError::AboveNyquist {
+                what: "highest fault frequency searched".into(),
+                frequency_hz: f_max,
+                nyquist_hz: nyquist,
+            });
+        }
+        let max_hz = (3.0 * f_max + shaft_range.1) * 1.05;
+        // 3. Prewhitening.
+        let white = whiten(signal);
+        // 4. Methods.
+        let whole = squared_envelope(&white, fs, (0.0, nyquist), max_hz)?;
+        let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
+        let depth = ((nyquist / min_band).log2().floor().max(1.0) as usize)
+            .min(max_level(signal.len()));
+        let kgram = kurtogram(&white, fs, depth)?;
+        let band = kgram.best(min_band).unwrap_or(KurtogramBand {
+            level: 0.0,
+            center_hz: nyquist / 2.0,
+            bandwidth_hz: nyquist,
+            kurtosis: 0.0,
+        });
+        let banded = squared_envelope(&white, fs, band.edges_hz(), max_hz)?;
+        let mut methods = vec![
+            self.envelope_evidence(Method::EnvelopeWhitened, &whole, &searches),
+            self.envelope_evidence(Method::EnvelopeKurtogram, &banded, &searches),
+        ];
+        let (plot, skipped) = if self.feature_plot {
+            match BearingAnalysis::new(self.kinematics, shaft)
+                .and_then(|a| a.run(signal, fs, None))
+            {
+                Ok(r) => (Some(r), None),
+                Err(e) => (None, Some(e.to_string())),
+            }
+        } else {
+            (None, Some("switched off".to_string()))
+        };
+        if let Some(r) = &plot {
+            let t = self.thresholds.feature_plot;
+            methods.push(MethodEvidence {
+                method: Method::FeaturePlot,
+                band_hz: None,
+                faults: [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
+                    .into_iter()
+                    .filter_map(|k| r.diagnosis.indicator(k).map(|i| (k, i)))
+                    .map(|(kind, i)| MethodFault {
+                        kind,
+                        score: i.value,
+                        threshold: t,
+                        margin: i.value / t,
+                        fundamental_hz: i.peak_frequency_hz,
+                        lines: Vec::new(),
+                    })
+                    .collect(),
+            });
+        }
+        // 5. Decision.
+        let own = |method: Method, weaker: FaultKind, stronger: FaultKind| -> Option<f64> {
+            let spec = match method {
+                Method::EnvelopeWhitened => &whole,
+                Method::EnvelopeKurtogram => &banded,
+                Method::FeaturePlot => {
+                    // The feature plot's own isolation (fractional harmonics) decides.
+                    let r = plot.as_ref()?;
+                    let name = weaker.name();
+                    return Some(if r.diagnosis.faults.iter().any(|f| f == name) {
+                        r.diagnosis.value(name) / self.thresholds.feature_plot
+                    } else {
+                        0.0
+                    });
+                }
+            };
+            let ev = methods.iter().find(|m| m.method == method)?;
+            let strong = ev.fault(stronger)?;
+            let strong_search = searches.iter().find(|s| s.kind == stronger)?;
+            let weak_search = searches.iter().find(|s| s.kind == weaker)?;
+            let excluded = explained_intervals(spec, strong_search, strong.fundamental_hz);
+            let again = score_fault(spec, weak_search, &excluded);
+            Some(again.score / self.thresholds.get(method, weaker))
+        };
+        let decision = decide(&methods, own);
+        Ok(DiagnosisReport {
+            speed,
+            shaft_hz: shaft,
+            fault_frequencies: freqs,
+            kurtogram: kgram,
+            band,
+            envelope: banded,
+            envelope_whitened: whole,
+            methods,
+            feature_plot: plot,
+            feature_plot_skipped: skipped,
+            decision,
+        })
+    }
+
+    fn envelope_evidence(
+        &self,
+        method: Method,
+        spectrum: &EnvelopeSpectrum,
+        searches: &[CombSearch],
+    ) -> MethodEvidence {
+        MethodEvidence {
+            method,
+            band_hz: Some(spectrum.band_hz),
+            faults: searches
+                .iter()
+                .map(|s| {
+                    let e = score_fault(spectrum, s, &[]);
+                    let t = self.thresholds.get(method, s.kind);
+                    MethodFault {
+                        kind: s.kind,
+                        score: e.score,
+                        threshold: t,
+                        margin: e.score / t,
+                        fundamental_hz: e.fundamental_hz,
+                        lines: e.lines,
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+impl DiagnosisReport {
+    /// The verdict.
+    pub fn verdict(&self) -> Verdict {
+        self.decision.verdict
+    }
+}
