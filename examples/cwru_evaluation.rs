@@ -11,9 +11,11 @@
 use std::collections::BTreeMap;
 
 use machdiag::example_support::{print_table, ExampleOptions};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{
-    Baseline, BearingAnalysis, BearingKinematics, Diagnosis, SpectralMethod,
+    Baseline, BearingAnalysis, BearingKinematics, Diagnosis, FaultKind, Indicator, SpectralMethod,
+    Verdict,
 };
 use machdiag::input::{cwru_dir, cwru_manifest, cwru_samples, CwruRecord};
 use machdiag::plot::{write_svg, BarPlot, Panel};
@@ -46,6 +48,40 @@ fn evaluate(
 ) -> Result<Vec<(String, Diagnosis)>, String> {
     let analysis = BearingAnalysis::new(BearingKinematics::skf_6205(), record.rpm / 60.0)
         .map_err(|e| e.to_string())?;
+    let report = BearingDiagnosis::new(
+        BearingKinematics::skf_6205(),
+        ShaftSpeed::nominal(record.rpm / 60.0),
+    )
+    .run(samples, fs)
+    .map_err(|e| e.to_string())?;
+    let fused = as_diagnosis(
+        report.decision.verdict,
+        &report
+            .decision
+            .faults
+            .iter()
+            .map(|f| (f.kind, f.margin, f.reported))
+            .collect::<Vec<_>>(),
+    );
+    let alone = |m: Method| {
+        let ev = report.methods.iter().find(|e| e.method == m);
+        let margins: Vec<(FaultKind, f64, bool)> = ev
+            .map(|e| e.faults.iter().map(|f| (f.kind, f.margin, false)).collect())
+            .unwrap_or_default();
+        // The method alone: its largest margin, if it reaches 1.
+        let best = margins
+            .iter()
+            .filter(|x| x.1 >= 1.0)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|x| x.0);
+        let verdict = match best {
+            None => Verdict::Healthy,
+            Some(FaultKind::InnerRace) => Verdict::InnerRace,
+            Some(FaultKind::OuterRace) => Verdict::OuterRace,
+            Some(FaultKind::Ball) => Verdict::Ball,
+        };
+        as_diagnosis(verdict, &margins)
+    };
     let fp = analysis
         .run(samples, fs, None)
         .map_err(|e| e.to_string())?
@@ -68,11 +104,46 @@ fn evaluate(
         .map_err(|e| e.to_string())?
         .diagnosis;
     Ok(vec![
+        ("fused".into(), fused),
+        ("envelope_whitened".into(), alone(Method::EnvelopeWhitened)),
+        (
+            "envelope_kurtogram".into(),
+            alone(Method::EnvelopeKurtogram),
+        ),
         ("feature_plot".into(), fp),
         ("envelope".into(), ses),
         ("welch_psd".into(), psd),
         ("feature_plot_residual".into(), residual),
     ])
+}
+
+/// A fused or single-method verdict in the shape of a [`Diagnosis`]: one "indicator" per
+/// fault holding its margin (score / threshold).
+fn as_diagnosis(verdict: Verdict, margins: &[(FaultKind, f64, bool)]) -> Diagnosis {
+    Diagnosis {
+        verdict,
+        faults: margins
+            .iter()
+            .filter(|m| m.2)
+            .map(|m| m.0.name().to_string())
+            .collect(),
+        indicators: margins
+            .iter()
+            .map(|&(kind, margin, reported)| Indicator {
+                name: kind.name().to_string(),
+                kind: Some(kind),
+                center_hz: f64::NAN,
+                half_width_hz: f64::NAN,
+                value: margin,
+                percent: 0.0,
+                peak_frequency_hz: f64::NAN,
+                above_threshold: reported || margin >= 1.0,
+            })
+            .collect(),
+        threshold: 1.0,
+        severity: 0.0,
+        search_hz: (f64::NAN, f64::NAN),
+    }
 }
 
 fn main() {
@@ -115,6 +186,9 @@ fn main() {
         if opts.quick {
             samples.truncate(fs as usize);
         }
+        if let Some(s) = opts.seconds {
+            samples.truncate(((s * fs) as usize).max(256));
+        }
         // A healthy record against itself is trivial: for the residual method the normal
         // records test their second half against their first.
         let (baseline, residual_samples) = if record.fault == "normal" {
@@ -133,6 +207,9 @@ fn main() {
     }
 
     let methods = [
+        "fused",
+        "envelope_whitened",
+        "envelope_kurtogram",
         "feature_plot",
         "envelope",
         "welch_psd",
@@ -169,6 +246,9 @@ fn main() {
         &[
             "record",
             "label",
+            "fused (margins I/O/B)",
+            "whitened envelope",
+            "kurtogram envelope",
             "feature plot (I/O/B)",
             "envelope (I/O/B)",
             "Welch PSD (I/O/B)",
@@ -221,7 +301,7 @@ fn main() {
     let de: Vec<&Row> = rows.iter().filter(|r| !r.record.fan_end).collect();
     let fp_ind = |k: &str| -> Vec<f64> {
         de.iter()
-            .map(|r| r.results[0].1.by_name(k).map_or(0.0, |i| i.value.max(0.0)))
+            .map(|r| r.results[3].1.by_name(k).map_or(0.0, |i| i.value.max(0.0)))
             .collect()
     };
     let svg = opts.path("cwru_evaluation.svg");

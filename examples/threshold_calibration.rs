@@ -13,13 +13,13 @@
 
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::analysis::{ENVELOPE_THRESHOLD, WELCH_THRESHOLD};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, CALIBRATED};
+use machdiag::featureplot::preprocess::decimate;
+use machdiag::featureplot::FaultKind;
 use machdiag::featureplot::{
     Baseline, BearingAnalysis, BearingKinematics, SpectralMethod, SyntheticBearing,
     DEFAULT_THRESHOLD, RESIDUAL_THRESHOLD,
 };
-use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, CALIBRATED};
-use machdiag::featureplot::preprocess::decimate;
-use machdiag::featureplot::FaultKind;
 use machdiag::plot::{write_svg, BarPlot, Panel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -28,15 +28,30 @@ use serde_json::json;
 
 /// The fused pipeline's scores of one healthy record: method-major, then inner race, outer
 /// race, ball (envelope of the whole whitened band, envelope of the kurtogram band).
-fn pipeline_scores(signal: &[f64], fs: f64, bearing: BearingKinematics, shaft: f64) -> Vec<[f64; 6]> {
+fn pipeline_scores(
+    signal: &[f64],
+    fs: f64,
+    bearing: BearingKinematics,
+    shaft: f64,
+) -> Vec<[f64; 6]> {
     let mut d = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft));
     d.feature_plot = false;
     match d.run(signal, fs) {
         Ok(r) => {
             let mut out = [0.0; 6];
-            for (m, method) in [Method::EnvelopeWhitened, Method::EnvelopeKurtogram].iter().enumerate() {
-                let ev = r.methods.iter().find(|e| e.method == *method).expect("method ran");
-                for (k, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball].iter().enumerate() {
+            for (m, method) in [Method::EnvelopeWhitened, Method::EnvelopeKurtogram]
+                .iter()
+                .enumerate()
+            {
+                let ev = r
+                    .methods
+                    .iter()
+                    .find(|e| e.method == *method)
+                    .expect("method ran");
+                for (k, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
+                    .iter()
+                    .enumerate()
+                {
                     out[3 * m + k] = ev.fault(*kind).map_or(0.0, |f| f.score);
                 }
             }
@@ -290,7 +305,15 @@ fn main() {
     }
     println!();
     print_table(
-        &["pipeline method / fault", "synthetic", "max", "real healthy", "max", "1.25 x max, ceil", "threshold"],
+        &[
+            "pipeline method / fault",
+            "synthetic",
+            "max",
+            "real healthy",
+            "max",
+            "1.25 x max, ceil",
+            "threshold",
+        ],
         &prow,
     );
     let json = opts.write_json(

@@ -14,6 +14,9 @@ pub struct ExampleOptions {
     /// Run a short version (what CI runs).
     #[arg(long)]
     pub quick: bool,
+    /// Examples that read recordings: analyse only the first SECONDS of each.
+    #[arg(long)]
+    pub seconds: Option<f64>,
 }
 
 impl ExampleOptions {

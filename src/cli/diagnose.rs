@@ -3,8 +3,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed, SLIP};
 use machdiag::featureplot::{
-    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, Feature,
+    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, FaultKind,
+    Feature, Verdict,
 };
 use machdiag::figures::diagnosis_figure;
 use machdiag::simulation::{BearingScenario, FaultSite};
@@ -26,8 +28,21 @@ pub struct DiagnoseArgs {
     #[arg(long, conflicts_with = "rpm")]
     pub shaft_hz: Option<f64>,
     /// Shaft speed (rpm).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "rpm_range")]
     pub rpm: Option<f64>,
+    /// Only a range of shaft speeds is known, MIN:MAX in rpm (tacholess): the fault-line
+    /// combs search the whole range.
+    #[arg(long, value_parser = parse_rpm_range, conflicts_with = "shaft_hz")]
+    pub rpm_range: Option<(f64, f64)>,
+    /// Relative uncertainty of the given speed (the fault lines are searched within it plus
+    /// the rolling elements' 2 % slip).
+    #[arg(long, default_value_t = 0.02)]
+    pub speed_uncertainty: f64,
+    /// Which diagnosis: `fused` (envelope spectra of the whitened signal, kurtogram band and
+    /// feature plot, one decision) or `feature-plot` (the dissertation's method alone; also
+    /// used with --baseline).
+    #[arg(long, default_value = "fused", value_parser = ["fused", "feature-plot"])]
+    pub method: String,
     /// A healthy recording of the same machine: the diagnosis uses the residual plot.
     #[arg(long)]
     pub baseline: Option<PathBuf>,
@@ -67,6 +82,24 @@ pub struct DiagnoseArgs {
     pub json: bool,
 }
 
+fn parse_rpm_range(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(':')
+        .ok_or_else(|| format!("expected MIN:MAX in rpm, got '{s}'"))?;
+    let lo: f64 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{a}' is not a speed in rpm"))?;
+    let hi: f64 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{b}' is not a speed in rpm"))?;
+    if !(lo > 0.0 && hi >= lo && hi.is_finite()) {
+        return Err(format!("rpm range {lo}:{hi} must satisfy 0 < MIN <= MAX"));
+    }
+    Ok((lo, hi))
+}
+
 fn parse_named_frequency(s: &str) -> Result<(String, f64), String> {
     let (name, hz) = s
         .split_once('=')
@@ -90,38 +123,251 @@ fn demo() -> Result<(Vec<f64>, f64, f64), CliError> {
 }
 
 pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
-    let (samples, fs, shaft_hz, source, default_bearing) = match &args.file {
+    let (samples, fs, speed, source, kinematics) = match &args.file {
         None => {
             let (s, fs, shaft) = demo()?;
             (
                 s,
                 fs,
-                shaft,
+                ShaftSpeed::Nominal { hz: shaft, uncertainty: args.speed_uncertainty },
                 "built-in simulation: MB ER-16K with a 3 x 1 mm inner-race fault, 35 Hz, 110 N, 76.8 kHz, 1 s (rebearing)".to_string(),
-                BearingKinematics::mb_er16k(),
+                args.bearing.kinematics(Some(BearingKinematics::mb_er16k()))?,
             )
         }
         Some(path) => {
-            let (s, fs) = load(path, &args.input)?;
-            let shaft = match (args.shaft_hz, args.rpm) {
-                (Some(h), _) => h,
-                (None, Some(r)) => r / 60.0,
-                (None, None) => {
+            // The bearing first: without it no fault frequency means anything.
+            let kinematics = args.bearing.kinematics(None)?;
+            let speed = match (args.shaft_hz, args.rpm, args.rpm_range) {
+                (Some(h), _, _) => ShaftSpeed::Nominal {
+                    hz: h,
+                    uncertainty: args.speed_uncertainty,
+                },
+                (None, Some(r), _) => ShaftSpeed::Nominal {
+                    hz: r / 60.0,
+                    uncertainty: args.speed_uncertainty,
+                },
+                (None, None, Some((lo, hi))) => ShaftSpeed::Range {
+                    low_hz: lo / 60.0,
+                    high_hz: hi / 60.0,
+                },
+                (None, None, None) => {
                     return Err(CliError::Usage(
-                        "give the shaft speed with --shaft-hz or --rpm".into(),
+                        "give the shaft speed with --shaft-hz, --rpm or --rpm-range MIN:MAX".into(),
                     ))
                 }
             };
-            (
-                s,
-                fs,
-                shaft,
-                path.display().to_string(),
-                BearingKinematics::skf_6205(),
-            )
+            let (s, fs) = load(path, &args.input)?;
+            (s, fs, speed, path.display().to_string(), kinematics)
         }
     };
-    let kinematics = args.bearing.kinematics(default_bearing)?;
+    if let ShaftSpeed::Nominal { hz, .. } = speed {
+        if !(hz > 0.0 && hz.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "the shaft speed must be positive, got {} rpm",
+                hz * 60.0
+            )));
+        }
+    }
+    if !(0.0..0.5).contains(&args.speed_uncertainty) {
+        return Err(CliError::Usage(format!(
+            "--speed-uncertainty must be in [0, 0.5), got {}",
+            args.speed_uncertainty
+        )));
+    }
+    if args.method == "feature-plot" || args.baseline.is_some() {
+        return run_feature_plot(&args, &samples, fs, speed.center_hz(), &source, kinematics);
+    }
+    if let Some(dead) = BearingDiagnosis::no_signal(&samples) {
+        return report_no_signal(&args, &source, &samples, fs, dead.mean);
+    }
+    let mut pipeline = BearingDiagnosis::new(kinematics, speed);
+    pipeline.slip = SLIP;
+    let report = pipeline.run(&samples, fs)?;
+    if let Some(path) = &args.plot {
+        if let Some(fp) = &report.feature_plot {
+            diagnosis_figure(
+                path,
+                "machdiag diagnose",
+                &samples,
+                fs,
+                fp,
+                Feature::ShapeFactor,
+            )?;
+        }
+    }
+    if args.json {
+        print_json(&fused_json(&source, &samples, fs, &pipeline, &report));
+    } else {
+        print_fused(&source, &samples, fs, &pipeline, &report);
+    }
+    Ok(())
+}
+
+fn print_json(v: &serde_json::Value) {
+    use std::io::Write;
+    let text = serde_json::to_string_pretty(v).unwrap_or_default();
+    let mut out = std::io::stdout().lock();
+    // A closed pipe (`| head`) ends the output quietly.
+    let _ = writeln!(out, "{text}");
+}
+
+fn report_no_signal(
+    args: &DiagnoseArgs,
+    source: &str,
+    samples: &[f64],
+    fs: f64,
+    mean: f64,
+) -> Result<(), CliError> {
+    if args.json {
+        print_json(&json!({
+            "schema": "machdiag.diagnosis/2",
+            "source": source,
+            "samples": samples.len(),
+            "sampling_hz": fs,
+            "verdict": "no_signal",
+            "reason": format!("no vibration: the signal is constant ({mean}) - check the sensor"),
+        }));
+    } else {
+        println!("source:   {source}");
+        println!("verdict:  no_signal (no vibration: the signal is constant at {mean} - check the sensor)");
+    }
+    Ok(())
+}
+
+fn fused_json(
+    source: &str,
+    samples: &[f64],
+    fs: f64,
+    pipeline: &BearingDiagnosis,
+    r: &DiagnosisReport,
+) -> serde_json::Value {
+    let f = &r.fault_frequencies;
+    let d = &r.decision;
+    let reported: Vec<&str> = d
+        .faults
+        .iter()
+        .filter(|x| x.reported)
+        .map(|x| x.kind.name())
+        .collect();
+    json!({
+        "schema": "machdiag.diagnosis/2",
+        "source": source,
+        "samples": samples.len(),
+        "sampling_hz": fs,
+        "verdict": d.verdict.name(),
+        "margin": d.margin,
+        "faults": reported,
+        "decision": d.faults,
+        "speed": {
+            "given": pipeline.speed,
+            "shaft_hz_used": r.shaft_hz,
+            "shaft_harmonics_estimate_hz": r.speed.estimated_hz,
+            "shaft_harmonics_evidence_bits": r.speed.evidence_bits,
+            "shaft_harmonics_confident": r.speed.confident,
+            "from_fault_lines_hz": d.faults.first().and_then(|x| {
+                let m = r.methods.iter().find(|m| m.method == x.method)?;
+                let ff = m.fault(x.kind)?;
+                let order = match x.kind {
+                    FaultKind::InnerRace => f.bpfi_hz,
+                    FaultKind::OuterRace => f.bpfo_hz,
+                    FaultKind::Ball => f.ball_fault_hz,
+                } / f.shaft_hz;
+                (x.reported).then_some(ff.fundamental_hz / order)
+            }),
+        },
+        "kurtogram_band": {"center_hz": r.band.center_hz, "bandwidth_hz": r.band.bandwidth_hz,
+            "level": r.band.level, "kurtosis": r.band.kurtosis},
+        "methods": r.methods,
+        "feature_plot_skipped": r.feature_plot_skipped,
+        "fault_frequencies_hz": {"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
+            "ball_fault": f.ball_fault_hz, "bsf": f.bsf_hz, "ftf": f.ftf_hz},
+    })
+}
+
+fn print_fused(
+    source: &str,
+    samples: &[f64],
+    fs: f64,
+    pipeline: &BearingDiagnosis,
+    r: &DiagnosisReport,
+) {
+    let f = &r.fault_frequencies;
+    let k = &pipeline.kinematics;
+    println!("source:   {source}");
+    let (lo, hi) = pipeline.speed.range_hz();
+    println!(
+        "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched",
+        samples.len(),
+        fs,
+        samples.len() as f64 / fs,
+        lo * 60.0,
+        hi * 60.0
+    );
+    println!(
+        "bearing:  {} balls, d = {:.3} mm, D = {:.3} mm; at {:.1} rpm BPFI {:.2} Hz, BPFO {:.2} Hz, BF {:.2} Hz, FTF {:.2} Hz",
+        k.balls(),
+        k.ball_diameter_m() * 1e3,
+        k.pitch_diameter_m() * 1e3,
+        f.shaft_hz * 60.0,
+        f.bpfi_hz,
+        f.bpfo_hz,
+        f.ball_fault_hz,
+        f.ftf_hz
+    );
+    println!(
+        "band:     kurtogram {:.0}-{:.0} Hz (level {:.1}, kurtosis {:.1})",
+        r.band.center_hz - r.band.bandwidth_hz / 2.0,
+        r.band.center_hz + r.band.bandwidth_hz / 2.0,
+        r.band.level,
+        r.band.kurtosis
+    );
+    println!();
+    println!(
+        "{:<20} {:<11} {:>9} {:>9} {:>7} {:>11}",
+        "method", "fault", "score", "threshold", "margin", "found Hz"
+    );
+    for m in &r.methods {
+        for x in &m.faults {
+            println!(
+                "{:<20} {:<11} {:>9.1} {:>9.1} {:>7.2} {:>11.2}",
+                m.method.name(),
+                x.kind.name(),
+                x.score,
+                x.threshold,
+                x.margin,
+                x.fundamental_hz
+            );
+        }
+    }
+    if let Some(why) = &r.feature_plot_skipped {
+        println!("{:<20} not run: {why}", "feature_plot");
+    }
+    println!();
+    let d = &r.decision;
+    match d.verdict {
+        Verdict::Healthy => println!("verdict:  healthy (largest margin {:.2} < 1)", d.margin),
+        v => println!(
+            "verdict:  {} (margin {:.2}; {})",
+            v.name(),
+            d.margin,
+            d.faults
+                .iter()
+                .filter(|x| x.reported)
+                .map(|x| format!("{} by {}", x.kind.name(), x.method.name()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+fn run_feature_plot(
+    args: &DiagnoseArgs,
+    samples: &[f64],
+    fs: f64,
+    shaft_hz: f64,
+    source: &str,
+    kinematics: BearingKinematics,
+) -> Result<(), CliError> {
     let mut analysis = BearingAnalysis::new(kinematics, shaft_hz)?;
     analysis.feature = args.feature;
     analysis.preprocessing = analysis
@@ -151,7 +397,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         }
     };
     let result = analysis.run(
-        &samples,
+        samples,
         fs,
         baseline.as_ref().map(|(s, bfs)| Baseline {
             samples: s,
@@ -162,20 +408,16 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         diagnosis_figure(
             path,
             "machdiag diagnose",
-            &samples,
+            samples,
             fs,
             &result,
             args.feature,
         )?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&to_json(&source, &samples, fs, &analysis, &result))
-                .unwrap_or_default()
-        );
+        print_json(&to_json(source, samples, fs, &analysis, &result));
     } else {
-        print_report(&source, &samples, fs, &analysis, &result);
+        print_report(source, samples, fs, &analysis, &result);
     }
     Ok(())
 }

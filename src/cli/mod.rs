@@ -93,7 +93,8 @@ fn parse_format(s: &str) -> Result<Format, String> {
 /// Options that describe the bearing.
 #[derive(Debug, Clone, Args)]
 pub struct BearingArgs {
-    /// Catalog bearing: mb-er16k, skf-6205, skf-6203 (default skf-6205 unless geometry is given).
+    /// Catalog bearing: mb-er16k, skf-6205, skf-6203 (required for a recording unless the
+    /// geometry is given).
     #[arg(long)]
     pub bearing: Option<String>,
     /// Number of rolling elements (explicit geometry).
@@ -111,7 +112,12 @@ pub struct BearingArgs {
 }
 
 impl BearingArgs {
-    fn kinematics(&self, default: BearingKinematics) -> Result<BearingKinematics, CliError> {
+    /// The bearing: from the catalog or explicit geometry; `default` when neither is given
+    /// (the built-in demo), otherwise an error listing the catalog.
+    fn kinematics(
+        &self,
+        default: Option<BearingKinematics>,
+    ) -> Result<BearingKinematics, CliError> {
         match (self.balls, self.ball_diameter_mm, self.pitch_diameter_mm) {
             (Some(z), Some(d), Some(p)) => {
                 if self.bearing.is_some() {
@@ -122,11 +128,13 @@ impl BearingArgs {
                 Ok(BearingKinematics::from_mm(z, d, p, self.contact_angle_deg)?)
             }
             (None, None, None) => match &self.bearing {
-                None => Ok(default),
-                Some(name) => BearingKinematics::by_name(name).ok_or_else(|| {
+                None => default.ok_or_else(|| {
                     CliError::Usage(format!(
-                        "unknown bearing '{name}' (mb-er16k, skf-6205, skf-6203)"
+                        "which bearing? give --bearing NAME ({CATALOG}) or its geometry with --balls, --ball-diameter-mm, --pitch-diameter-mm [--contact-angle-deg]"
                     ))
+                }),
+                Some(name) => BearingKinematics::by_name(name).ok_or_else(|| {
+                    CliError::Usage(format!("unknown bearing '{name}' ({CATALOG})"))
                 }),
             },
             _ => Err(CliError::Usage(
@@ -136,6 +144,9 @@ impl BearingArgs {
         }
     }
 }
+
+/// The catalog's names, for error messages.
+const CATALOG: &str = "mb-er16k, skf-6205, skf-6203";
 
 /// Reads `path` with the input options; returns the (windowed) samples and the sampling rate.
 pub fn load(path: &std::path::Path, args: &InputArgs) -> Result<(Vec<f64>, f64), CliError> {

@@ -67,7 +67,9 @@ impl EnvelopeSpectrum {
         half_width_hz: f64,
         excluded: &[(f64, f64)],
     ) -> Option<LineMeasurement> {
-        let lo = ((expected_hz - half_width_hz) / self.step_hz).ceil().max(1.0) as usize;
+        let lo = ((expected_hz - half_width_hz) / self.step_hz)
+            .ceil()
+            .max(1.0) as usize;
         let hi = ((expected_hz + half_width_hz) / self.step_hz).floor() as usize;
         let hi = hi.min(self.values.len().saturating_sub(1));
         if hi < lo {
@@ -273,7 +275,11 @@ const fn line(harmonic: u32, offset: LineOffset, weight: f64) -> CombLine {
 /// a stationary load without sidebands). Sidebands weigh half a harmonic.
 pub fn fault_comb(kind: FaultKind) -> &'static [CombLine] {
     use LineOffset::*;
-    const OUTER: [CombLine; 3] = [line(1, Harmonic, 1.0), line(2, Harmonic, 1.0), line(3, Harmonic, 1.0)];
+    const OUTER: [CombLine; 3] = [
+        line(1, Harmonic, 1.0),
+        line(2, Harmonic, 1.0),
+        line(3, Harmonic, 1.0),
+    ];
     const INNER: [CombLine; 9] = [
         line(1, Harmonic, 1.0),
         line(1, MinusShaft, 0.5),
@@ -379,7 +385,7 @@ pub fn score_fault(
     let comb = fault_comb(search.kind);
     let (lo, hi) = search.fundamental_hz;
     let step = 0.5 * (LINE_TOLERANCE * lo).max(spectrum.resolution_hz / 3.0);
-    let count = (((hi - lo) / step).ceil() as usize).max(0) + 1;
+    let count = ((hi - lo) / step).ceil() as usize + 1;
     let independent = ((hi - lo) / (spectrum.resolution_hz / 3.0)).max(1.0);
     let score_at = |f: f64| -> (f64, Vec<LineEvidence>) {
         let fr = search.shaft_ratio * f;

@@ -137,8 +137,7 @@ fn prototype(taps: usize, fc: f64) -> Vec<f64> {
             } else {
                 (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x)
             };
-            let w = 0.54
-                - 0.46 * (2.0 * std::f64::consts::PI * n as f64 / (taps - 1) as f64).cos();
+            let w = 0.54 - 0.46 * (2.0 * std::f64::consts::PI * n as f64 / (taps - 1) as f64).cos();
             2.0 * fc * sinc * w
         })
         .collect();
@@ -364,6 +363,8 @@ pub fn spectral_kurtosis_stft(
             }
         })
         .collect();
-    let freqs = (0..bins).map(|k| k as f64 * fs / window_len as f64).collect();
+    let freqs = (0..bins)
+        .map(|k| k as f64 * fs / window_len as f64)
+        .collect();
     Ok((freqs, sk))
 }

@@ -69,9 +69,12 @@ pub fn refine_shaft_speed(
     let mut planner = rustfft::FftPlanner::new();
     planner.plan_fft_forward(n).process(&mut buf);
     let resolution = fs / n as f64;
-    let harmonics = SPEED_HARMONICS.min(((fs / 2.0) / high_hz).floor() as usize).max(1);
+    let harmonics = SPEED_HARMONICS
+        .min(((fs / 2.0) / high_hz).floor() as usize)
+        .max(1);
     let floor_bins = (FLOOR_HALF_WIDTH).ceil() as usize;
-    let keep = (((harmonics as f64 + 1.0) * high_hz / resolution).ceil() as usize + 1).min(n / 2 + 1);
+    let keep =
+        (((harmonics as f64 + 1.0) * high_hz / resolution).ceil() as usize + 1).min(n / 2 + 1);
     let reach = (keep + floor_bins).min(n / 2 + 1);
     let values: Vec<f64> = buf[..reach].iter().map(|c| c.norm()).collect();
     let floor = running_median(&values, floor_bins, keep);

@@ -10,12 +10,19 @@
 //!    the bearing is healthy.
 //! 4. A second fault is reported (`multiple`) only when it has support of its own: its
 //!    envelope scores recomputed without every line the first fault explains (harmonics 1–5
-//!    and their sidebands) still reach the threshold. A fractional harmonic, a shared
-//!    harmonic (3·BPFO ≈ 2·BPFI in deep-groove bearings) or a sideband of the first fault
-//!    does not count.
+//!    and their ± 1, 2 shaft sidebands) still reach the threshold and at least
+//!    [`DOMINANCE`] of the first fault's margin. A fractional harmonic, a shared harmonic
+//!    (3·BPFO ≈ 2·BPFI in deep-groove bearings) or a sideband of the first fault does not
+//!    count, nor the modulation products a strong fault spreads over its envelope spectrum.
 
 use crate::diagnosis::{FaultKind, Verdict};
 use crate::pipeline::evidence::{Method, MethodEvidence};
+
+/// A second fault needs at least this fraction of the strongest fault's margin (the same
+/// rule as [`crate::DiagnosisConfig::dominance`]): a strong fault's impacts, modulated by
+/// the shaft and the load, fill its envelope spectrum with lines of their own, and evidence
+/// weaker than a quarter of it cannot be told from them.
+pub const DOMINANCE: f64 = 0.25;
 
 /// One threshold per method and fault (envelope methods: bits; feature plot: robust
 /// indicator).
@@ -36,8 +43,10 @@ pub struct Thresholds {
 /// healthy score; each threshold is that value × 1.25, rounded up to an integer (a margin
 /// for healthy machines unlike any in the calibration). See docs/CLI.md.
 pub const CALIBRATED: Thresholds = Thresholds {
-    envelope_whitened: [40.0, 40.0, 40.0],
-    envelope_kurtogram: [40.0, 40.0, 40.0],
+    // Largest healthy scores: 26.66 / 17.33 / 29.05 (synthetic), 17.86 / 13.19 / 22.46 (real).
+    envelope_whitened: [34.0, 22.0, 37.0],
+    // Largest healthy scores: 26.84 / 16.67 / 29.05 (synthetic), 17.96 / 13.19 / 22.46 (real).
+    envelope_kurtogram: [34.0, 21.0, 37.0],
     feature_plot: crate::diagnosis::DEFAULT_THRESHOLD,
 };
 
@@ -106,31 +115,32 @@ pub fn decide(
     methods: &[MethodEvidence],
     own_margin: impl Fn(Method, FaultKind, FaultKind) -> Option<f64>,
 ) -> Decision {
-    let mut faults: Vec<FaultDecision> = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
-        .into_iter()
-        .map(|kind| {
-            let mut best = (Method::EnvelopeWhitened, 0.0f64);
-            let mut detected_by = Vec::new();
-            for m in methods {
-                if let Some(f) = m.fault(kind) {
-                    if f.margin > best.1 {
-                        best = (m.method, f.margin);
-                    }
-                    if f.margin >= 1.0 {
-                        detected_by.push(m.method);
+    let mut faults: Vec<FaultDecision> =
+        [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
+            .into_iter()
+            .map(|kind| {
+                let mut best = (Method::EnvelopeWhitened, 0.0f64);
+                let mut detected_by = Vec::new();
+                for m in methods {
+                    if let Some(f) = m.fault(kind) {
+                        if f.margin > best.1 {
+                            best = (m.method, f.margin);
+                        }
+                        if f.margin >= 1.0 {
+                            detected_by.push(m.method);
+                        }
                     }
                 }
-            }
-            FaultDecision {
-                kind,
-                margin: best.1,
-                method: best.0,
-                detected_by,
-                own_margin: best.1,
-                reported: false,
-            }
-        })
-        .collect();
+                FaultDecision {
+                    kind,
+                    margin: best.1,
+                    method: best.0,
+                    detected_by,
+                    own_margin: best.1,
+                    reported: false,
+                }
+            })
+            .collect();
     faults.sort_by(|a, b| b.margin.total_cmp(&a.margin));
     let strongest = faults[0].clone();
     if strongest.margin < 1.0 {
@@ -159,7 +169,7 @@ pub fn decide(
             })
             .fold(0.0, f64::max);
         faults[i].own_margin = own;
-        if own >= 1.0 {
+        if own >= 1.0 && own >= DOMINANCE * strongest.margin {
             faults[i].reported = true;
             reported.push(kind);
         }

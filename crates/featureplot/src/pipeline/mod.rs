@@ -93,7 +93,9 @@ impl ShaftSpeed {
     /// The range of shaft frequencies (Hz).
     pub fn range_hz(&self) -> (f64, f64) {
         match *self {
-            ShaftSpeed::Nominal { hz, uncertainty } => (hz * (1.0 - uncertainty), hz * (1.0 + uncertainty)),
+            ShaftSpeed::Nominal { hz, uncertainty } => {
+                (hz * (1.0 - uncertainty), hz * (1.0 + uncertainty))
+            }
             ShaftSpeed::Range { low_hz, high_hz } => (low_hz, high_hz),
         }
     }
@@ -207,10 +209,8 @@ impl BearingDiagnosis {
         let mean = signal.iter().sum::<f64>() / n;
         let var = signal.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
         let sd = var.sqrt();
-        (sd <= 1e-9 * mean.abs().max(f64::MIN_POSITIVE) || sd == 0.0).then_some(NoSignal {
-            std_dev: sd,
-            mean,
-        })
+        (sd <= 1e-9 * mean.abs().max(f64::MIN_POSITIVE) || sd == 0.0)
+            .then_some(NoSignal { std_dev: sd, mean })
     }
 
     fn searches(&self, shaft: (f64, f64), f: &FaultFrequencies) -> Vec<CombSearch> {
@@ -290,8 +290,8 @@ impl BearingDiagnosis {
         // 4. Methods.
         let whole = squared_envelope(&white, fs, (0.0, nyquist), max_hz)?;
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
-        let depth = ((nyquist / min_band).log2().floor().max(1.0) as usize)
-            .min(max_level(signal.len()));
+        let depth =
+            ((nyquist / min_band).log2().floor().max(1.0) as usize).min(max_level(signal.len()));
         let kgram = kurtogram(&white, fs, depth)?;
         let band = kgram.best(min_band).unwrap_or(KurtogramBand {
             level: 0.0,
@@ -305,8 +305,7 @@ impl BearingDiagnosis {
             self.envelope_evidence(Method::EnvelopeKurtogram, &banded, &searches),
         ];
         let (plot, skipped) = if self.feature_plot {
-            match BearingAnalysis::new(self.kinematics, shaft)
-                .and_then(|a| a.run(signal, fs, None))
+            match BearingAnalysis::new(self.kinematics, shaft).and_then(|a| a.run(signal, fs, None))
             {
                 Ok(r) => (Some(r), None),
                 Err(e) => (None, Some(e.to_string())),
