@@ -77,11 +77,13 @@ fn default_job_diagnoses_the_built_in_inner_race_fault() {
     let v = json(&out);
     assert_eq!(v["verdict"], "inner_race");
     assert_eq!(v["faults"][0], "inner_race");
-    assert_eq!(v["schema"], "machdiag.diagnosis/1");
-    for k in ["inner_race", "outer_race", "ball"] {
-        assert!(
-            v["indicators"][k]["value"].is_number() && v["indicators"][k]["percent"].is_number()
-        );
+    assert_eq!(v["schema"], "machdiag.diagnosis/2");
+    assert!(v["margin"].as_f64().unwrap() > 1.0);
+    // The evidence: every method's score per fault with its threshold.
+    for m in v["methods"].as_array().unwrap() {
+        for f in m["faults"].as_array().unwrap() {
+            assert!(f["score"].is_number() && f["threshold"].as_f64().unwrap() > 0.0);
+        }
     }
     // Table 1 at 35 Hz.
     assert!((v["fault_frequencies_hz"]["bpfi"].as_f64().unwrap() - 189.3).abs() < 0.05);
@@ -154,7 +156,7 @@ fn raw_f32_f64_csv_and_wav_inputs_agree() {
         assert_eq!(code, 0, "{args:?}: {err}");
         let v = json(&out);
         assert_eq!(v["verdict"], "outer_race", "{args:?}: {v}");
-        values.push(v["indicators"]["outer_race"]["value"].as_f64().unwrap());
+        values.push(v["margin"].as_f64().unwrap());
     }
     // f32, CSV (f64 text) and WAV (f32) carry the same samples up to f32 rounding.
     for v in &values {
@@ -267,7 +269,16 @@ fn featureplot_writes_csv_and_json_files() {
 fn bad_input_gives_one_line_and_exit_code_2() {
     let missing = temp("does_not_exist.f32").display().to_string();
     assert_fails(
-        &["diagnose", &missing, "--fs", "12000", "--rpm", "1800"],
+        &[
+            "diagnose",
+            "--bearing",
+            "skf-6205",
+            &missing,
+            "--fs",
+            "12000",
+            "--rpm",
+            "1800",
+        ],
         "cannot read",
     );
     let odd = temp("odd.f32");
@@ -275,6 +286,8 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &odd.display().to_string(),
             "--fs",
             "12000",
@@ -288,6 +301,8 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &unknown.display().to_string(),
             "--fs",
             "1",
@@ -302,13 +317,31 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     let c = csv.display().to_string();
     assert_fails(
         &[
-            "diagnose", &c, "--fs", "1000", "--rpm", "600", "--column", "z",
+            "diagnose",
+            "--bearing",
+            "skf-6205",
+            &c,
+            "--fs",
+            "1000",
+            "--rpm",
+            "600",
+            "--column",
+            "z",
         ],
         "has no column z",
     );
     assert_fails(
         &[
-            "diagnose", &c, "--fs", "1000", "--rpm", "600", "--column", "b",
+            "diagnose",
+            "--bearing",
+            "skf-6205",
+            &c,
+            "--fs",
+            "1000",
+            "--rpm",
+            "600",
+            "--column",
+            "b",
         ],
         "row 3, column b: 'x' is not a number",
     );
@@ -322,6 +355,8 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &nan.display().to_string(),
             "--fs",
             "12000",
@@ -335,16 +370,50 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     let ok = write_f32("ok.f32", &x);
     let o = ok;
     assert_fails(
-        &["diagnose", &o, "--fs", "0", "--rpm", "1800"],
+        &[
+            "diagnose",
+            "--bearing",
+            "skf-6205",
+            &o,
+            "--fs",
+            "0",
+            "--rpm",
+            "1800",
+        ],
         "sampling rate must be positive",
     );
-    assert_fails(&["diagnose", &o, "--fs", "12000"], "--shaft-hz or --rpm");
-    assert_fails(&["diagnose", &o, "--rpm", "1800"], "pass --fs");
+    assert_fails(
+        &["diagnose", "--bearing", "skf-6205", &o, "--fs", "12000"],
+        "--shaft-hz or --rpm",
+    );
+    // A recording without its bearing: the catalog is listed.
+    assert_fails(
+        &["diagnose", &o, "--fs", "12000", "--rpm", "1800"],
+        "which bearing? give --bearing NAME (mb-er16k, skf-6205, skf-6203)",
+    );
+    assert_fails(
+        &["diagnose", "--bearing", "skf-6205", &o, "--rpm", "1800"],
+        "pass --fs",
+    );
     // 500 Hz sampling cannot see BPFI = 162 Hz of a 6205 at 30 Hz... but it can; 200 Hz cannot.
-    assert_fails(&["diagnose", &o, "--fs", "200", "--rpm", "1800"], "Nyquist");
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
+            &o,
+            "--fs",
+            "200",
+            "--rpm",
+            "1800",
+        ],
+        "Nyquist",
+    );
+    assert_fails(
+        &[
+            "diagnose",
+            "--bearing",
+            "skf-6205",
             &o,
             "--fs",
             "12000",
@@ -353,11 +422,13 @@ fn bad_input_gives_one_line_and_exit_code_2() {
             "--seconds",
             "0.005",
         ],
-        "resolvable band",
+        "at least 256 are needed",
     );
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &o,
             "--fs",
             "12000",
@@ -371,6 +442,8 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &o,
             "--fs",
             "12000",
@@ -420,6 +493,8 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
+            "--bearing",
+            "skf-6205",
             &o,
             "--fs",
             "12000",
@@ -443,6 +518,8 @@ fn baseline_recording_switches_to_the_residual_plot() {
     let normal = dir.join("cwru_normal48k_0hp_097.f32").display().to_string();
     let (code, out, err) = machdiag(&[
         "diagnose",
+        "--bearing",
+        "skf-6205",
         &faulty,
         "--fs",
         "12000",

@@ -137,25 +137,25 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         Some(path) => {
             // The bearing first: without it no fault frequency means anything.
             let kinematics = args.bearing.kinematics(None)?;
-            let speed = match (args.shaft_hz, args.rpm, args.rpm_range) {
-                (Some(h), _, _) => ShaftSpeed::Nominal {
-                    hz: h,
-                    uncertainty: args.speed_uncertainty,
-                },
-                (None, Some(r), _) => ShaftSpeed::Nominal {
-                    hz: r / 60.0,
-                    uncertainty: args.speed_uncertainty,
-                },
-                (None, None, Some((lo, hi))) => ShaftSpeed::Range {
-                    low_hz: lo / 60.0,
-                    high_hz: hi / 60.0,
-                },
-                (None, None, None) => {
-                    return Err(CliError::Usage(
-                        "give the shaft speed with --shaft-hz, --rpm or --rpm-range MIN:MAX".into(),
-                    ))
-                }
-            };
+            let speed =
+                match (args.shaft_hz, args.rpm, args.rpm_range) {
+                    (Some(h), _, _) => ShaftSpeed::Nominal {
+                        hz: h,
+                        uncertainty: args.speed_uncertainty,
+                    },
+                    (None, Some(r), _) => ShaftSpeed::Nominal {
+                        hz: r / 60.0,
+                        uncertainty: args.speed_uncertainty,
+                    },
+                    (None, None, Some((lo, hi))) => ShaftSpeed::Range {
+                        low_hz: lo / 60.0,
+                        high_hz: hi / 60.0,
+                    },
+                    (None, None, None) => return Err(CliError::Usage(
+                        "give the shaft speed with --shaft-hz or --rpm (or --rpm-range MIN:MAX)"
+                            .into(),
+                    )),
+                };
             let (s, fs) = load(path, &args.input)?;
             (s, fs, speed, path.display().to_string(), kinematics)
         }

@@ -432,33 +432,37 @@ pub fn score_fault(
 /// The frequency intervals (Hz) a fault's lines occupy at `fundamental_hz`: harmonics 1–5
 /// with ± 1 and ± 2 shaft-frequency sidebands (real loads modulate every fault with the
 /// shaft, through unbalance and misalignment), the ball's ± FTF sidebands and BSF: what a
-/// stronger fault explains and a weaker one may not use.
+/// stronger fault explains and a weaker one may not use. The fault frequency fixes the
+/// harmonics, but the shaft frequency behind a sideband is known only within the rolling
+/// elements' `slip` (the fault frequency is f_r × order × (1 ± slip)), so an m-th sideband's
+/// interval is widened by m × slip × f_r.
 pub fn explained_intervals(
     spectrum: &EnvelopeSpectrum,
     search: &CombSearch,
     fundamental_hz: f64,
+    slip: f64,
 ) -> Vec<(f64, f64)> {
     let fr = search.shaft_ratio * fundamental_hz;
     let ftf = search.cage_ratio * fundamental_hz;
-    let mut centres = Vec::new();
+    let mut centres: Vec<(f64, f64)> = Vec::new();
     for h in 1..=5u32 {
         let base = h as f64 * fundamental_hz;
-        for m in -2..=2 {
-            centres.push(base + m as f64 * fr);
+        for m in -2i32..=2 {
+            centres.push((base + m as f64 * fr, m.unsigned_abs() as f64 * slip * fr));
         }
         if search.kind == FaultKind::Ball {
-            centres.push(base - ftf);
-            centres.push(base + ftf);
+            centres.push((base - ftf, slip * ftf));
+            centres.push((base + ftf, slip * ftf));
         }
     }
     if search.kind == FaultKind::Ball {
-        centres.push(0.5 * fundamental_hz);
+        centres.push((0.5 * fundamental_hz, 0.0));
     }
     centres
         .into_iter()
-        .filter(|&f| f > 0.0)
-        .map(|f| {
-            let w = line_half_width(spectrum, f);
+        .filter(|&(f, _)| f > 0.0)
+        .map(|(f, extra)| {
+            let w = line_half_width(spectrum, f) + extra;
             (f - w, f + w)
         })
         .collect()

@@ -352,7 +352,8 @@ impl BearingDiagnosis {
             let strong = ev.fault(stronger)?;
             let strong_search = searches.iter().find(|s| s.kind == stronger)?;
             let weak_search = searches.iter().find(|s| s.kind == weaker)?;
-            let excluded = explained_intervals(spec, strong_search, strong.fundamental_hz);
+            let excluded =
+                explained_intervals(spec, strong_search, strong.fundamental_hz, self.slip);
             let again = score_fault(spec, weak_search, &excluded);
             Some(again.score / self.thresholds.get(method, weaker))
         };
