@@ -13,16 +13,16 @@
 //! Every node of the tree is a complex signal whose band of interest occupies the positive
 //! half [0, f_node/2] of its own sampling rate. A node is split
 //!
-//! * in two: filtered by the quasi-analytic filters h[n] = p₂[n]·e^{j2πn/8} (centre
-//!   f_node/8) and g[n] = p₂[n]·e^{j2π3n/8} (centre 3f_node/8) and decimated by 2; the
+//! * in two: filtered by the quasi-analytic filters h\[n\] = p₂\[n\]·e^{j2πn/8} (centre
+//!   f_node/8) and g\[n\] = p₂\[n\]·e^{j2π3n/8} (centre 3f_node/8) and decimated by 2; the
 //!   upper child is multiplied by (−1)^m, which moves its band from [−f/2, 0] back to
 //!   [0, f/2] after the decimation, so every child again has its band upright;
-//! * in three (from the binary levels): filtered by t_k[n] = p₃[n]·e^{j2π(2k+1)n/12},
+//! * in three (from the binary levels): filtered by t_k\[n\] = p₃\[n\]·e^{j2π(2k+1)n/12},
 //!   k = 0, 1, 2, decimated by 3, the middle child multiplied by (−1)^m.
 //!
 //! p₂ is a 17-tap Hamming-windowed sinc with cutoff 1/8 cycle per sample and p₃ a 25-tap
 //! one with cutoff 1/12 (both normalised to unit DC gain), so adjacent bands cross at
-//! −6 dB. Filtering is causal (`y[n] = Σ f[k] x[n−k]`, zero before the start), as
+//! −6 dB. Filtering is causal (`y\[n\] = Σ f\[k\] x\[n−k\]`, zero before the start), as
 //! `scipy.signal.lfilter` does; decimation keeps samples 0, D, 2D, …
 //!
 //! Level 0 is the signal itself (its real kurtosis E x⁴/(E x²)² − 3), level k has 2^k bands
@@ -178,7 +178,7 @@ impl Bank {
     }
 }
 
-/// Causal FIR filtering followed by decimation by `factor`: out[m] = Σ_k f[k] x[mD − k],
+/// Causal FIR filtering followed by decimation by `factor`: out\[m\] = Σ_k f\[k\] x\[mD − k\],
 /// multiplied by (−1)^m when `flip`.
 fn filter_decimate(x: &[Complex64], f: &[Complex64], factor: usize, flip: bool) -> Vec<Complex64> {
     let out_len = x.len().div_ceil(factor);

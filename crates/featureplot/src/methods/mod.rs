@@ -1,7 +1,7 @@
 //! The analysis methods of the diagnosis pipeline ([`crate::pipeline`]), each usable on its
-//! own: the fast kurtogram and spectral kurtosis ([`kurtogram`]), the squared envelope
+//! own: the fast kurtogram and spectral kurtosis ([`kurtogram`](mod@kurtogram)), the squared envelope
 //! spectrum with fault-line evidence ([`envelope`]) and the shaft-speed refinement
-//! ([`speed`]). The feature plot ([`crate::feature_plot`], [`crate::analysis`]) is the
+//! ([`speed`]). The feature plot ([`crate::feature_plot`](mod@crate::feature_plot), [`crate::analysis`]) is the
 //! fourth method.
 
 pub mod envelope;
