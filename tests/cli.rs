@@ -427,8 +427,6 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
-            "--bearing",
-            "skf-6205",
             &o,
             "--fs",
             "12000",
@@ -442,8 +440,6 @@ fn bad_input_gives_one_line_and_exit_code_2() {
     assert_fails(
         &[
             "diagnose",
-            "--bearing",
-            "skf-6205",
             &o,
             "--fs",
             "12000",
