@@ -26,6 +26,12 @@ use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde_json::json;
 
+/// One record's indicators per reference method (feature plot, envelope, Welch, residual).
+type Indicators = [Vec<f64>; 4];
+
+/// The fused pipeline's scores of one record: whitened and kurtogram envelope × three faults.
+type PipelineScores = [f64; 6];
+
 /// The fused pipeline's scores of one healthy record: method-major, then inner race, outer
 /// race, ball (envelope of the whole whitened band, envelope of the kurtogram band).
 fn pipeline_scores(
@@ -95,8 +101,9 @@ fn real_healthy() -> Vec<[f64; 6]> {
 
 /// The indicators of one healthy record: `[feature plot, envelope, Welch, residual feature
 /// plot against a second healthy record of the same machine]`, each with one
-/// value per region (empty when a short record cannot resolve every region).
-fn record(seed: u64) -> [Vec<f64>; 4] {
+/// value per region (empty when a short record cannot resolve every region); and the fused
+/// pipeline's scores of the same record.
+fn record(seed: u64) -> (Indicators, Vec<PipelineScores>) {
     let mut rng = StdRng::seed_from_u64(seed);
     let bearings = [
         BearingKinematics::mb_er16k(),
@@ -154,33 +161,8 @@ fn record(seed: u64) -> [Vec<f64>; 4] {
         )
         .map(|r| values(&r.diagnosis))
         .unwrap_or_default();
-    [fp, env, psd, residual]
-}
-
-fn synthetic_pipeline(seed: u64) -> Vec<[f64; 6]> {
-    let mut rng = StdRng::seed_from_u64(seed);
-    let bearings = [
-        BearingKinematics::mb_er16k(),
-        BearingKinematics::skf_6205(),
-        BearingKinematics::skf_6203(),
-    ];
-    let rates = [12_000.0, 25_600.0, 48_000.0, 76_800.0, 96_000.0];
-    let bearing = bearings[rng.random_range(0..3)];
-    let fs = rates[rng.random_range(0..rates.len())];
-    let shaft = rng.random_range(10.0..60.0);
-    let duration = rng.random_range(0.1..5.0);
-    let mut s = SyntheticBearing::new(bearing, shaft, fs, duration).with_seed(seed ^ 0x9e37_79b9);
-    s.shaft_harmonics = (0..5).map(|_| rng.random_range(0.0..0.5)).collect();
-    s.lines = vec![(
-        rng.random_range(20.0..(0.4 * fs).min(2_000.0)),
-        rng.random_range(0.0..0.3),
-    )];
-    s.noise_std = rng.random_range(0.05..0.5);
-    if rng.random::<bool>() {
-        s.random_impacts = Some((rng.random_range(2.0..300.0), rng.random_range(0.1..2.0)));
-    }
-    let signal = s.generate().expect("valid synthetic settings");
-    pipeline_scores(&signal, fs, bearing, shaft)
+    let pipeline = pipeline_scores(&signal, fs, bearing, shaft);
+    ([fp, env, psd, residual], pipeline)
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -191,7 +173,9 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 fn main() {
     let opts = ExampleOptions::from_args();
     let records = if opts.quick { 60 } else { 600 };
-    let all: Vec<[Vec<f64>; 4]> = (0..records as u64).into_par_iter().map(record).collect();
+    let (all, synthetic): (Vec<Indicators>, Vec<Vec<PipelineScores>>) =
+        (0..records as u64).into_par_iter().map(record).unzip();
+    let synthetic: Vec<PipelineScores> = synthetic.into_iter().flatten().collect();
     let methods = [
         ("feature_plot", DEFAULT_THRESHOLD),
         ("envelope", ENVELOPE_THRESHOLD),
@@ -266,10 +250,6 @@ fn main() {
         std::process::exit(2)
     });
     // The fused pipeline's envelope methods: per method and fault, the largest healthy score.
-    let synthetic: Vec<[f64; 6]> = (0..records as u64)
-        .into_par_iter()
-        .flat_map(synthetic_pipeline)
-        .collect();
     let real = real_healthy();
     let names = [
         "envelope_whitened inner_race",

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed, SLIP};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::{
     AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, FaultKind,
     Feature, Verdict,
@@ -180,8 +180,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     if let Some(dead) = BearingDiagnosis::no_signal(&samples) {
         return report_no_signal(&args, &source, &samples, fs, dead.mean);
     }
-    let mut pipeline = BearingDiagnosis::new(kinematics, speed);
-    pipeline.slip = SLIP;
+    let pipeline = BearingDiagnosis::new(kinematics, speed);
     let report = pipeline.run(&samples, fs)?;
     if let Some(path) = &args.plot {
         if let Some(fp) = &report.feature_plot {

@@ -117,6 +117,18 @@ impl FeatureError {
         }
     }
 
+    /// A sampling rate, at least `min` samples, all finite (checked in that order).
+    pub(crate) fn check_signal(signal: &[f64], fs: f64, min: usize) -> Result<(), FeatureError> {
+        FeatureError::check_fs(fs)?;
+        if signal.len() < min {
+            return Err(FeatureError::SignalTooShort {
+                len: signal.len(),
+                min,
+            });
+        }
+        FeatureError::check_finite(signal)
+    }
+
     pub(crate) fn check_finite(samples: &[f64]) -> Result<(), FeatureError> {
         match samples.iter().position(|v| !v.is_finite()) {
             None => Ok(()),

@@ -29,17 +29,6 @@ impl Spectrum {
     }
 }
 
-fn check_signal(signal: &[f64], fs: f64, min: usize) -> Result<(), FeatureError> {
-    FeatureError::check_fs(fs)?;
-    if signal.len() < min {
-        return Err(FeatureError::SignalTooShort {
-            len: signal.len(),
-            min,
-        });
-    }
-    FeatureError::check_finite(signal)
-}
-
 /// Welch's PSD estimate (units²/Hz): Hann-windowed segments of `segment_len` samples with
 /// 50 % overlap, each detrended by its mean, one-sided (doubled except at 0 and f_s/2), as
 /// `scipy.signal.welch(x, fs, window='hann', nperseg=segment_len)` computes it.
@@ -49,7 +38,7 @@ fn check_signal(signal: &[f64], fs: f64, min: usize) -> Result<(), FeatureError>
 /// [`FeatureError::SignalTooShort`] when the signal is shorter than one segment or the
 /// segment shorter than 8, plus the usual input errors.
 pub fn welch_psd(signal: &[f64], fs: f64, segment_len: usize) -> Result<Spectrum, FeatureError> {
-    check_signal(signal, fs, segment_len.max(8))?;
+    FeatureError::check_signal(signal, fs, segment_len.max(8))?;
     if segment_len < 8 {
         return Err(FeatureError::SignalTooShort {
             len: segment_len,
@@ -112,7 +101,7 @@ pub fn squared_envelope_spectrum(
     high_hz: f64,
     max_hz: f64,
 ) -> Result<Spectrum, FeatureError> {
-    check_signal(signal, fs, 16)?;
+    FeatureError::check_signal(signal, fs, 16)?;
     if !(low_hz >= 0.0 && high_hz > low_hz && high_hz.is_finite()) {
         return Err(FeatureError::InvalidBand { low_hz, high_hz });
     }
@@ -139,8 +128,14 @@ pub fn squared_envelope_spectrum(
 }
 
 /// The analytic signal of the band `[lo, hi]`: positive frequencies doubled, negative ones
-/// zeroed, inverse FFT.
-fn analytic_band(signal: &[f64], fs: f64, lo: f64, hi: f64, fft: &FftPair) -> Vec<Complex64> {
+/// zeroed (raised-cosine edges 5 % of the band wide), inverse FFT, divided by N.
+pub(crate) fn analytic_band(
+    signal: &[f64],
+    fs: f64,
+    lo: f64,
+    hi: f64,
+    fft: &FftPair,
+) -> Vec<Complex64> {
     let n = signal.len();
     let mut spec = spectrum(signal, fft);
     let edge = 0.05 * (hi - lo);
@@ -174,7 +169,7 @@ pub fn select_envelope_band(
     fs: f64,
     min_hz: f64,
 ) -> Result<(f64, f64), FeatureError> {
-    check_signal(signal, fs, 16)?;
+    FeatureError::check_signal(signal, fs, 16)?;
     let nyquist = fs / 2.0;
     let fft = FftPair::new(signal.len());
     let mut best: Option<((f64, f64), f64)> = None;

@@ -23,7 +23,8 @@ use rustfft::num_complex::Complex64;
 
 use crate::diagnosis::FaultKind;
 use crate::error::FeatureError;
-use crate::preprocess::{band_gain, spectrum, FftPair};
+use crate::preprocess::FftPair;
+use crate::spectral::analytic_band;
 
 /// Half-width of the local noise floor's window, in frequency resolutions f_s/N.
 pub const FLOOR_HALF_WIDTH: f64 = 25.0;
@@ -153,12 +154,8 @@ pub fn squared_envelope(
     band_hz: (f64, f64),
     max_hz: f64,
 ) -> Result<EnvelopeSpectrum, FeatureError> {
-    FeatureError::check_fs(fs)?;
-    FeatureError::check_finite(signal)?;
+    FeatureError::check_signal(signal, fs, 64)?;
     let n = signal.len();
-    if n < 64 {
-        return Err(FeatureError::SignalTooShort { len: n, min: 64 });
-    }
     let nyquist = fs / 2.0;
     let (lo, hi) = band_hz;
     if !(lo >= 0.0 && hi > lo && lo < nyquist && hi.is_finite()) {
@@ -168,22 +165,7 @@ pub fn squared_envelope(
         });
     }
     let hi = hi.min(nyquist);
-    let fft = FftPair::new(n);
-    let mut spec = spectrum(signal, &fft);
-    let edge = 0.05 * (hi - lo);
-    for (k, c) in spec.iter_mut().enumerate() {
-        let gain = if k == 0 {
-            0.0
-        } else if k < n.div_ceil(2) {
-            2.0 * band_gain(k as f64 * fs / n as f64, lo, hi, edge)
-        } else if n % 2 == 0 && k == n / 2 {
-            band_gain(nyquist, lo, hi, edge)
-        } else {
-            0.0
-        };
-        *c *= gain / n as f64;
-    }
-    fft.inverse.process(&mut spec);
+    let spec = analytic_band(signal, fs, lo, hi, &FftPair::new(n));
     let resolution = fs / n as f64;
     let mut pad = 1usize;
     while pad < 8 && resolution / pad as f64 > 0.25 {

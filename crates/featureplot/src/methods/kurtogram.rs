@@ -227,14 +227,7 @@ pub fn complex_kurtosis(c: &[Complex64]) -> f64 {
 /// [`FeatureError::SignalTooShort`] (fewer than 256 samples), and
 /// [`FeatureError::InvalidSetting`] for 0 levels or more than [`max_level`].
 pub fn kurtogram(signal: &[f64], fs: f64, levels: usize) -> Result<Kurtogram, FeatureError> {
-    FeatureError::check_fs(fs)?;
-    FeatureError::check_finite(signal)?;
-    if signal.len() < 256 {
-        return Err(FeatureError::SignalTooShort {
-            len: signal.len(),
-            min: 256,
-        });
-    }
+    FeatureError::check_signal(signal, fs, 256)?;
     let limit = max_level(signal.len());
     if levels == 0 || levels > limit {
         return Err(FeatureError::InvalidSetting {

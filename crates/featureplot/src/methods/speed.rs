@@ -5,16 +5,17 @@
 //! (unbalance, misalignment, looseness) are in almost every machine's spectrum; the speed
 //! whose comb of harmonics 1..K carries the most evidence, measured as in
 //! [`crate::methods::envelope`] (bits against a local median floor) on the Hann-windowed
-//! amplitude spectrum of the signal, is the estimate. It is adopted only when its evidence,
-//! less the look-elsewhere cost of the candidates tried, reaches
-//! [`SPEED_CONFIDENCE_BITS`]; otherwise the nominal speed is kept with its uncertainty.
+//! amplitude spectrum of the signal, is the estimate. It is called confident when its
+//! evidence, less the look-elsewhere cost of the candidates tried, reaches
+//! [`SPEED_CONFIDENCE_BITS`]; a caller decides what to do with it ([`crate::pipeline`]
+//! reports it and searches the fault lines over the whole given range).
 
 use rustfft::num_complex::Complex64;
 
 use crate::error::FeatureError;
 use crate::methods::envelope::{running_median, EnvelopeSpectrum, FLOOR_HALF_WIDTH};
 
-/// Evidence (bits) a shaft-harmonic comb needs before its speed replaces the nominal one:
+/// Evidence (bits) a shaft-harmonic comb needs to be called confident:
 /// 10 bits of surprise per harmonic for the first four harmonics (a random comb reaches it
 /// with probability below 2⁻⁴⁰ once the look-elsewhere cost is paid).
 pub const SPEED_CONFIDENCE_BITS: f64 = 40.0;
@@ -48,12 +49,8 @@ pub fn refine_shaft_speed(
     low_hz: f64,
     high_hz: f64,
 ) -> Result<SpeedEstimate, FeatureError> {
-    FeatureError::check_fs(fs)?;
-    FeatureError::check_finite(signal)?;
+    FeatureError::check_signal(signal, fs, 64)?;
     let n = signal.len();
-    if n < 64 {
-        return Err(FeatureError::SignalTooShort { len: n, min: 64 });
-    }
     if !(low_hz > 0.0 && high_hz >= low_hz && high_hz < fs / 2.0) {
         return Err(FeatureError::InvalidBand { low_hz, high_hz });
     }

@@ -1,9 +1,11 @@
 //! The diagnosis of a bearing from a real recording: methods → evidence → decision.
 //!
 //! 1. *Check the signal*: a constant (or all-zero) record is a dead sensor, `no_signal`.
-//! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is refined from the shaft
-//!    harmonics within the given uncertainty; fault lines are then searched within the slip
-//!    of the rolling elements around the refined speed's fault frequencies.
+//! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is estimated from the shaft
+//!    harmonics and reported. The fault lines are searched over the whole given speed range
+//!    widened by the rolling elements' slip (the fault-line comb over a fine speed grid), not
+//!    around that estimate: shaft harmonics can be masked or mimicked by electrical lines
+//!    near them (on CWRU records the estimate locked 1.3 % low).
 //! 3. *Prewhitening*: the cepstrum prewhitened signal, X(f)/|X(f)| (Borghesani et al.,
 //!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
 //!    and equalises resonances, leaving the impulsive part.
@@ -25,7 +27,7 @@
 //!     .with_seed(3)
 //!     .generate()
 //!     .unwrap();
-//! // The nominal speed 2 % off: the refinement finds the true one.
+//! // The nominal speed 2 % off: the fault-line search covers it.
 //! let d = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(29.95 * 1.02))
 //!     .run(&signal, 12_000.0)
 //!     .unwrap();
@@ -246,15 +248,8 @@ impl BearingDiagnosis {
     /// named "signal" for a constant signal (check with [`BearingDiagnosis::no_signal`]
     /// first to report it as such).
     pub fn run(&self, signal: &[f64], fs: f64) -> Result<DiagnosisReport, FeatureError> {
-        FeatureError::check_fs(fs)?;
-        FeatureError::check_finite(signal)?;
+        FeatureError::check_signal(signal, fs, 256)?;
         self.speed.check()?;
-        if signal.len() < 256 {
-            return Err(FeatureError::SignalTooShort {
-                len: signal.len(),
-                min: 256,
-            });
-        }
         if let Some(dead) = Self::no_signal(signal) {
             return Err(FeatureError::InvalidSetting {
                 name: "signal standard deviation (constant signal: check the sensor)",
@@ -266,9 +261,7 @@ impl BearingDiagnosis {
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
         let speed = refine_shaft_speed(signal, fs, lo, hi.min(0.999 * nyquist))?;
-        // The shaft-harmonic estimate is reported; the fault combs search the whole speed
-        // range themselves (the fault-line comb over a fine speed grid), because shaft
-        // harmonics can be masked or mimicked by electrical lines near them.
+        // The shaft-harmonic estimate is reported only (see the module documentation).
         let shaft = self.speed.center_hz();
         let shaft_range = (lo, hi);
         let freqs = self.kinematics.fault_frequencies(shaft)?;
