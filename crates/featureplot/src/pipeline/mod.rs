@@ -243,13 +243,20 @@ impl BearingDiagnosis {
     /// # Errors
     ///
     /// Input errors (non-finite samples, fs ≤ 0, fewer than 256 samples),
-    /// [`FeatureError::InvalidSetting`] for a bad speed, [`FeatureError::AboveNyquist`] when
+    /// [`FeatureError::InvalidSetting`] for a bad speed or slip, [`FeatureError::AboveNyquist`] when
     /// the fault frequencies do not fit below f_s/2, and [`FeatureError::InvalidSetting`]
     /// named "signal" for a constant signal (check with [`BearingDiagnosis::no_signal`]
     /// first to report it as such).
     pub fn run(&self, signal: &[f64], fs: f64) -> Result<DiagnosisReport, FeatureError> {
         FeatureError::check_signal(signal, fs, 256)?;
         self.speed.check()?;
+        if !(0.0..0.5).contains(&self.slip) {
+            return Err(FeatureError::InvalidSetting {
+                name: "slip",
+                value: self.slip,
+                range: "[0, 0.5)",
+            });
+        }
         if let Some(dead) = Self::no_signal(signal) {
             return Err(FeatureError::InvalidSetting {
                 name: "signal standard deviation (constant signal: check the sensor)",
