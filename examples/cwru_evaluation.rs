@@ -106,10 +106,7 @@ fn evaluate(
     Ok(vec![
         ("fused".into(), fused),
         ("envelope_whitened".into(), alone(Method::EnvelopeWhitened)),
-        (
-            "envelope_kurtogram".into(),
-            alone(Method::EnvelopeKurtogram),
-        ),
+        ("envelope_bands".into(), alone(Method::EnvelopeBands)),
         ("feature_plot".into(), fp),
         ("envelope".into(), ses),
         ("welch_psd".into(), psd),
@@ -209,7 +206,7 @@ fn main() {
     let methods = [
         "fused",
         "envelope_whitened",
-        "envelope_kurtogram",
+        "envelope_bands",
         "feature_plot",
         "envelope",
         "welch_psd",
@@ -248,7 +245,7 @@ fn main() {
             "label",
             "fused (margins I/O/B)",
             "whitened envelope",
-            "kurtogram envelope",
+            "band-search envelope",
             "feature plot (I/O/B)",
             "envelope (I/O/B)",
             "Welch PSD (I/O/B)",

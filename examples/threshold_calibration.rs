@@ -29,11 +29,11 @@ use serde_json::json;
 /// One record's indicators per reference method (feature plot, envelope, Welch, residual).
 type Indicators = [Vec<f64>; 4];
 
-/// The fused pipeline's scores of one record: whitened and kurtogram envelope × three faults.
+/// The fused pipeline's scores of one record: whole-band and band-search envelope × three faults.
 type PipelineScores = [f64; 6];
 
 /// The fused pipeline's scores of one healthy record: method-major, then inner race, outer
-/// race, ball (envelope of the whole whitened band, envelope of the kurtogram band).
+/// race, ball (envelope of the whole whitened band, best band of the tree).
 fn pipeline_scores(
     signal: &[f64],
     fs: f64,
@@ -45,7 +45,7 @@ fn pipeline_scores(
     match d.run(signal, fs) {
         Ok(r) => {
             let mut out = [0.0; 6];
-            for (m, method) in [Method::EnvelopeWhitened, Method::EnvelopeKurtogram]
+            for (m, method) in [Method::EnvelopeWhitened, Method::EnvelopeBands]
                 .iter()
                 .enumerate()
             {
@@ -255,32 +255,33 @@ fn main() {
         "envelope_whitened inner_race",
         "envelope_whitened outer_race",
         "envelope_whitened ball",
-        "envelope_kurtogram inner_race",
-        "envelope_kurtogram outer_race",
-        "envelope_kurtogram ball",
+        "envelope_bands inner_race",
+        "envelope_bands outer_race",
+        "envelope_bands ball",
     ];
-    let current = [CALIBRATED.envelope_whitened, CALIBRATED.envelope_kurtogram].concat();
+    let current = [CALIBRATED.envelope_whitened, CALIBRATED.envelope_bands].concat();
     let mut prow = Vec::new();
     let mut pipeline = serde_json::Map::new();
     for (i, name) in names.iter().enumerate() {
         let max_syn = synthetic.iter().map(|r| r[i]).fold(0.0, f64::max);
         let max_real = real.iter().map(|r| r[i]).fold(0.0, f64::max);
         let largest = max_syn.max(max_real);
-        let proposed = (1.25 * largest).ceil();
+        let ratio = current[i] / largest.max(f64::MIN_POSITIVE);
         prow.push(vec![
             name.to_string(),
             synthetic.len().to_string(),
             format!("{max_syn:.2}"),
             real.len().to_string(),
             format!("{max_real:.2}"),
-            format!("{proposed}"),
             format!("{}", current[i]),
+            format!("{ratio:.2}"),
+            if ratio >= 1.25 { "ok" } else { "TOO LOW" }.to_string(),
         ]);
         pipeline.insert(
             name.to_string(),
             json!({"synthetic_records": synthetic.len(), "synthetic_max": max_syn,
-                "real_records": real.len(), "real_max": max_real, "rule_1_25x_ceil": proposed,
-                "threshold": current[i]}),
+                "real_records": real.len(), "real_max": max_real,
+                "threshold": current[i], "threshold_over_max": ratio}),
         );
     }
     println!();
@@ -291,8 +292,9 @@ fn main() {
             "max",
             "real healthy",
             "max",
-            "1.25 x max, ceil",
             "threshold",
+            "threshold / max",
+            "(needs >= 1.25)",
         ],
         &prow,
     );

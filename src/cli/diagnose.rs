@@ -38,9 +38,10 @@ pub struct DiagnoseArgs {
     /// the rolling elements' 2 % slip).
     #[arg(long, default_value_t = 0.02)]
     pub speed_uncertainty: f64,
-    /// Which diagnosis: `fused` (envelope spectra of the whitened signal, kurtogram band and
-    /// feature plot, one decision) or `feature-plot` (the dissertation's method alone; also
-    /// used with --baseline).
+    /// Which diagnosis: `fused` (squared envelope spectra of the whitened signal, whole band
+    /// and the band where each fault's lines are clearest, and the feature plot; one
+    /// decision) or `feature-plot` (the dissertation's method alone; also used with
+    /// --baseline).
     #[arg(long, default_value = "fused", value_parser = ["fused", "feature-plot"])]
     pub method: String,
     /// A healthy recording of the same machine: the diagnosis uses the residual plot.
@@ -314,7 +315,9 @@ fn print_fused(
         f.ftf_hz
     );
     println!(
-        "band:     kurtogram {:.0}-{:.0} Hz (level {:.1}, kurtosis {:.1})",
+        "bands:    {} searched ({:.1} bits look-elsewhere cost); most impulsive (kurtogram) {:.0}-{:.0} Hz, level {:.1}, kurtosis {:.1}",
+        r.bands.bands.len(),
+        r.bands.cost_bits,
         r.band.center_hz - r.band.bandwidth_hz / 2.0,
         r.band.center_hz + r.band.bandwidth_hz / 2.0,
         r.band.level,
@@ -322,19 +325,21 @@ fn print_fused(
     );
     println!();
     println!(
-        "{:<20} {:<11} {:>9} {:>9} {:>7} {:>11}",
-        "method", "fault", "score", "threshold", "margin", "found Hz"
+        "{:<20} {:<11} {:>9} {:>9} {:>7} {:>11} {:>13}",
+        "method", "fault", "score", "threshold", "margin", "found Hz", "band Hz"
     );
     for m in &r.methods {
         for x in &m.faults {
             println!(
-                "{:<20} {:<11} {:>9.1} {:>9.1} {:>7.2} {:>11.2}",
+                "{:<20} {:<11} {:>9.1} {:>9.1} {:>7.2} {:>11.2} {:>13}",
                 m.method.name(),
                 x.kind.name(),
                 x.score,
                 x.threshold,
                 x.margin,
-                x.fundamental_hz
+                x.fundamental_hz,
+                x.band_hz
+                    .map_or_else(|| "-".to_string(), |b| format!("{:.0}-{:.0}", b.0, b.1))
             );
         }
     }

@@ -11,20 +11,26 @@
 //! # How a line is scored
 //!
 //! Each line is measured against a *local noise floor*: the median of the spectrum within
-//! ±25 frequency resolutions (f_s/N) of it. Where the envelope is noise, the spectrum's
-//! magnitude is Rayleigh distributed, and a bin exceeds r times its median with
-//! probability 2^(−r²); a line of ratio r therefore carries r² bits of evidence, less
-//! log₂ k for the k independent bins of its search window (the look-elsewhere effect).
-//! [`LineEvidence::bits`] is that number; a fault's score ([`FaultEvidence::score`]) is the
-//! weighted sum of its lines' positive bits at the best fundamental inside the search range,
-//! less log₂ of the number of independent fundamentals tried.
+//! ±25 frequency resolutions (f_s/N) of it (the bins within one resolution of DC left out).
+//! Where the envelope is noise, the spectrum's power is exponentially distributed and
+//! z = ln 2 · (amplitude / median)² is a unit exponential; the largest value of the spectrum
+//! in a line's search window, L resolutions wide, exceeds z with probability
+//! p ≈ e^(−z)·(1 + L·√(πz/3)) (Rice's formula, see `window_max_bits`).
+//! [`LineMeasurement::bits`] is −log₂ p.
+//!
+//! A fault's lines are combined by Fisher's method: under noise, −Σ ln pᵢ over its n
+//! lines is Gamma(n, 1) distributed, so the comb's p-value is the regularized upper
+//! incomplete gamma function Q(n, −Σ ln pᵢ). [`FaultEvidence::score`] is −log₂ of that
+//! p-value at the best fundamental inside the search range, less log₂ of the number of
+//! independent fundamentals tried (the look-elsewhere effect): for a noise envelope it
+//! exceeds s bits with probability about 2^(−s), whatever the record's length, band or
+//! sampling rate. Lines closer to a harmonic than two resolutions (sidebands a short record
+//! cannot separate) are left out of the comb rather than counted twice.
 
 use rustfft::num_complex::Complex64;
 
 use crate::diagnosis::FaultKind;
 use crate::error::FeatureError;
-use crate::preprocess::FftPair;
-use crate::spectral::analytic_band;
 
 /// Half-width of the local noise floor's window, in frequency resolutions f_s/N.
 pub const FLOOR_HALF_WIDTH: f64 = 25.0;
@@ -111,13 +117,13 @@ impl EnvelopeSpectrum {
         } else {
             0.0
         };
-        let independent = (2.0 * half_width_hz / self.resolution_hz).max(1.0);
+        let widths = 2.0 * half_width_hz / self.resolution_hz;
         Some(LineMeasurement {
             expected_hz,
             found_hz: f,
             amplitude: self.values[k],
             floor,
-            bits: ratio * ratio - independent.log2(),
+            bits: window_max_bits(std::f64::consts::LN_2 * ratio * ratio, widths),
         })
     }
 }
@@ -134,8 +140,47 @@ pub struct LineMeasurement {
     pub amplitude: f64,
     /// Local noise floor at the peak (median).
     pub floor: f64,
-    /// Evidence in bits: (amplitude/floor)² − log₂(independent bins searched).
+    /// Evidence in bits: −log₂ of the probability that noise puts a bin this high above the
+    /// floor somewhere in the search window (see the module documentation); ≥ 0.
     pub bits: f64,
+}
+
+/// −log₂ of the probability that a noise spectrum exceeds z (in units of its mean power)
+/// somewhere in a window `widths` frequency resolutions wide, ≥ 0.
+///
+/// The spectrum of a record of duration T is a smooth random function of frequency, not a
+/// set of independent bins: its power crosses a level z about √(πz/3)·e^(−z) times per
+/// resolution 1/T (Rice's formula for the envelope of a complex Gaussian process whose
+/// correlation is that of a rectangular time window, spectral moment λ₂ = (2π)²T²/12), so
+/// P(max > z) ≈ e^(−z)·(1 + L·√(πz/3)) for a window L resolutions wide. (A simulation of
+/// zero-padded periodograms of white noise gives 5.07 and 6.00 effective looks at L = 2 for
+/// z = 4 and 6; the formula 5.09 and 6.01.)
+pub(crate) fn window_max_bits(z: f64, widths: f64) -> f64 {
+    if z.is_nan() || z <= 0.0 {
+        return 0.0;
+    }
+    let looks = 1.0 + widths.max(0.0) * (std::f64::consts::PI * z / 3.0).sqrt();
+    ((z - looks.ln()) / std::f64::consts::LN_2).max(0.0)
+}
+
+/// −log₂ Q(n, x), Q the regularized upper incomplete gamma function of integer order n ≥ 1:
+/// the bits of Fisher's combination of n p-values whose −ln sum is x. Q(n, x) =
+/// e^(−x) Σ_{k<n} x^k/k!, summed in logarithms so that it holds for any x.
+pub fn fisher_bits(n: usize, x: f64) -> f64 {
+    if n == 0 || x.is_nan() || x <= 0.0 {
+        return 0.0;
+    }
+    // ln Σ_{k<n} x^k/k! by log-sum-exp.
+    let terms: Vec<f64> = (0..n)
+        .scan(0.0f64, |acc, k| {
+            let t = *acc;
+            *acc += x.ln() - ((k + 1) as f64).ln();
+            Some(t)
+        })
+        .collect();
+    let m = terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lse = m + terms.iter().map(|t| (t - m).exp()).sum::<f64>().ln();
+    ((x - lse) / std::f64::consts::LN_2).max(0.0)
 }
 
 /// The squared envelope spectrum of `signal` band-passed to `band_hz` (FFT band-pass with
@@ -155,52 +200,121 @@ pub fn squared_envelope(
     max_hz: f64,
 ) -> Result<EnvelopeSpectrum, FeatureError> {
     FeatureError::check_signal(signal, fs, 64)?;
-    let n = signal.len();
-    let nyquist = fs / 2.0;
-    let (lo, hi) = band_hz;
-    if !(lo >= 0.0 && hi > lo && lo < nyquist && hi.is_finite()) {
-        return Err(FeatureError::InvalidBand {
-            low_hz: lo,
-            high_hz: hi,
-        });
-    }
-    let hi = hi.min(nyquist);
-    let spec = analytic_band(signal, fs, lo, hi, &FftPair::new(n));
-    let resolution = fs / n as f64;
-    let mut pad = 1usize;
-    while pad < 8 && resolution / pad as f64 > 0.25 {
-        pad *= 2;
-    }
-    let m = n * pad;
-    let mean = spec.iter().map(|c| c.norm_sqr()).sum::<f64>() / n as f64;
-    let mut env = vec![Complex64::new(0.0, 0.0); m];
-    for (e, c) in env.iter_mut().zip(&spec) {
-        *e = Complex64::new(c.norm_sqr() - mean, 0.0);
-    }
-    let mut planner = rustfft::FftPlanner::new();
-    planner.plan_fft_forward(m).process(&mut env);
-    let step = fs / m as f64;
-    let floor_bins = (FLOOR_HALF_WIDTH * resolution / step).ceil() as usize;
-    let keep = (((max_hz.min(nyquist)) / step).ceil() as usize + 1).min(m / 2 + 1);
-    let reach = (keep + floor_bins).min(m / 2 + 1);
-    let all: Vec<f64> = env[..reach].iter().map(|c| c.norm() / n as f64).collect();
-    let floor = running_median(&all, floor_bins, keep);
-    Ok(EnvelopeSpectrum {
-        band_hz: (lo, hi),
-        step_hz: step,
-        resolution_hz: resolution,
-        values: all[..keep].to_vec(),
-        floor,
-    })
+    let spectrum = SignalSpectrum::new(signal, fs);
+    spectrum.squared_envelope(band_hz, max_hz)
 }
 
-/// The median of `v[k − w ..= k + w]` (clipped to the data, bin 0 left out) for k < `count`.
-pub(crate) fn running_median(v: &[f64], w: usize, count: usize) -> Vec<f64> {
+/// The FFT of a record, computed once, from which the squared envelope spectra of many
+/// bands are formed cheaply (each band is shifted to baseband and resampled at a rate just
+/// above twice its width, so a band of width B costs FFTs of about 2·B·N/f_s points).
+#[derive(Debug, Clone)]
+pub struct SignalSpectrum {
+    /// X(k) for k = 0 ..= N/2.
+    bins: Vec<Complex64>,
+    n: usize,
+    fs: f64,
+}
+
+impl SignalSpectrum {
+    /// The FFT of `signal` (length N, sampled at `fs`). The caller checks the signal.
+    pub fn new(signal: &[f64], fs: f64) -> Self {
+        let n = signal.len();
+        let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+        rustfft::FftPlanner::new()
+            .plan_fft_forward(n)
+            .process(&mut buf);
+        buf.truncate(n / 2 + 1);
+        Self { bins: buf, n, fs }
+    }
+
+    /// The record's length N.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the record is empty.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The squared envelope spectrum of the band `band_hz`, as [`squared_envelope`].
+    ///
+    /// # Errors
+    ///
+    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2.
+    pub fn squared_envelope(
+        &self,
+        band_hz: (f64, f64),
+        max_hz: f64,
+    ) -> Result<EnvelopeSpectrum, FeatureError> {
+        let (n, fs) = (self.n, self.fs);
+        let nyquist = fs / 2.0;
+        let (lo, hi) = band_hz;
+        if !(lo >= 0.0 && hi > lo && lo < nyquist && hi.is_finite()) {
+            return Err(FeatureError::InvalidBand {
+                low_hz: lo,
+                high_hz: hi,
+            });
+        }
+        let hi = hi.min(nyquist);
+        let resolution = fs / n as f64;
+        // Positive-frequency bins with a non-zero gain (raised-cosine edges 5 % of the band).
+        let edge = 0.05 * (hi - lo);
+        let first = (((lo - edge) / resolution).floor().max(1.0)) as usize;
+        let last = (((hi + edge) / resolution).ceil() as usize).min(n / 2);
+        let count = (last + 1).saturating_sub(first);
+        // The complex envelope at a rate of m/N · f_s, m ≥ 2 × the band's bins: |a|² is then
+        // free of aliasing.
+        let m = (2 * count).max(16).next_power_of_two();
+        let mut planner = rustfft::FftPlanner::new();
+        let mut base = vec![Complex64::new(0.0, 0.0); m];
+        for (j, k) in (first..=last).enumerate() {
+            let f = k as f64 * resolution;
+            let mut g = 2.0 * crate::preprocess::band_gain(f, lo, hi, edge);
+            if n % 2 == 0 && k == n / 2 {
+                g *= 0.5;
+            }
+            base[j] = self.bins[k] * (g / n as f64);
+        }
+        planner.plan_fft_inverse(m).process(&mut base);
+        let rate = m as f64 * fs / n as f64;
+        let mut pad = 1usize;
+        while pad < 8 && resolution / pad as f64 > 0.25 {
+            pad *= 2;
+        }
+        let len = m * pad;
+        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / m as f64;
+        let mut env = vec![Complex64::new(0.0, 0.0); len];
+        for (e, c) in env.iter_mut().zip(&base) {
+            *e = Complex64::new(c.norm_sqr() - mean, 0.0);
+        }
+        planner.plan_fft_forward(len).process(&mut env);
+        let step = rate / len as f64;
+        let floor_bins = (FLOOR_HALF_WIDTH * resolution / step).ceil() as usize;
+        let keep = ((max_hz.min(nyquist) / step).ceil() as usize + 1).min(len / 2 + 1);
+        let reach = (keep + floor_bins).min(len / 2 + 1);
+        let all: Vec<f64> = env[..reach].iter().map(|c| c.norm() / m as f64).collect();
+        // The bins within one resolution of DC hold the removed mean's leakage, not noise.
+        let floor = running_median(&all, floor_bins, keep, pad);
+        Ok(EnvelopeSpectrum {
+            band_hz: (lo, hi),
+            step_hz: step,
+            resolution_hz: resolution,
+            values: all[..keep].to_vec(),
+            floor,
+        })
+    }
+}
+
+/// The median of `v[k − w ..= k + w]` (clipped to the data, the bins below `first` left
+/// out) for k < `count`.
+pub(crate) fn running_median(v: &[f64], w: usize, count: usize, first: usize) -> Vec<f64> {
+    let first = first.max(1).min(v.len().saturating_sub(1));
     let mut out = Vec::with_capacity(count);
     let mut buf = Vec::with_capacity(2 * w + 1);
     for k in 0..count {
-        let a = k.saturating_sub(w).max(1);
-        let b = (k + w).min(v.len() - 1);
+        let a = k.saturating_sub(w).max(first);
+        let b = (k.max(first) + w).min(v.len() - 1);
         buf.clear();
         if a <= b {
             buf.extend_from_slice(&v[a..=b]);
@@ -233,57 +347,47 @@ pub enum LineOffset {
     Half,
 }
 
-/// A line of a fault's comb: harmonic number, offset and weight.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A line of a fault's comb: harmonic number and offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CombLine {
     /// Harmonic h of the fault frequency.
     pub harmonic: u32,
     /// Offset from the harmonic.
     pub offset: LineOffset,
-    /// Weight of its bits in the fault's score.
-    pub weight: f64,
 }
 
-const fn line(harmonic: u32, offset: LineOffset, weight: f64) -> CombLine {
-    CombLine {
-        harmonic,
-        offset,
-        weight,
-    }
+const fn line(harmonic: u32, offset: LineOffset) -> CombLine {
+    CombLine { harmonic, offset }
 }
 
 /// The lines physics predicts for each fault (harmonics 1–3; inner race with ± f_r
 /// sidebands, ball with ± FTF sidebands and the ball spin frequency BSF = f/2; outer race on
-/// a stationary load without sidebands). Sidebands weigh half a harmonic.
+/// a stationary load without sidebands).
 pub fn fault_comb(kind: FaultKind) -> &'static [CombLine] {
     use LineOffset::*;
-    const OUTER: [CombLine; 3] = [
-        line(1, Harmonic, 1.0),
-        line(2, Harmonic, 1.0),
-        line(3, Harmonic, 1.0),
-    ];
+    const OUTER: [CombLine; 3] = [line(1, Harmonic), line(2, Harmonic), line(3, Harmonic)];
     const INNER: [CombLine; 9] = [
-        line(1, Harmonic, 1.0),
-        line(1, MinusShaft, 0.5),
-        line(1, PlusShaft, 0.5),
-        line(2, Harmonic, 1.0),
-        line(2, MinusShaft, 0.5),
-        line(2, PlusShaft, 0.5),
-        line(3, Harmonic, 1.0),
-        line(3, MinusShaft, 0.5),
-        line(3, PlusShaft, 0.5),
+        line(1, Harmonic),
+        line(1, MinusShaft),
+        line(1, PlusShaft),
+        line(2, Harmonic),
+        line(2, MinusShaft),
+        line(2, PlusShaft),
+        line(3, Harmonic),
+        line(3, MinusShaft),
+        line(3, PlusShaft),
     ];
     const BALL: [CombLine; 10] = [
-        line(1, Harmonic, 1.0),
-        line(1, MinusCage, 0.5),
-        line(1, PlusCage, 0.5),
-        line(2, Harmonic, 1.0),
-        line(2, MinusCage, 0.5),
-        line(2, PlusCage, 0.5),
-        line(3, Harmonic, 1.0),
-        line(3, MinusCage, 0.5),
-        line(3, PlusCage, 0.5),
-        line(1, Half, 0.5),
+        line(1, Harmonic),
+        line(1, MinusCage),
+        line(1, PlusCage),
+        line(2, Harmonic),
+        line(2, MinusCage),
+        line(2, PlusCage),
+        line(3, Harmonic),
+        line(3, MinusCage),
+        line(3, PlusCage),
+        line(1, Half),
     ];
     match kind {
         FaultKind::OuterRace => &OUTER,
@@ -335,7 +439,8 @@ impl LineEvidence {
 pub struct FaultEvidence {
     /// The fault.
     pub kind: FaultKind,
-    /// Score in bits (see the module documentation), ≥ 0.
+    /// Score in bits (see the module documentation): about −log₂ of the probability that
+    /// noise scores as high; negative when the comb is weaker than the look-elsewhere cost.
     pub score: f64,
     /// The fundamental where the score is largest (Hz).
     pub fundamental_hz: f64,
@@ -357,24 +462,46 @@ pub struct CombSearch {
     pub cage_ratio: f64,
 }
 
+/// Sidebands closer to their harmonic than this many resolutions are left out of a comb:
+/// the record cannot separate them from the harmonic.
+pub const MIN_SIDEBAND_RESOLUTIONS: f64 = 2.0;
+
 /// The best-scoring fundamental of `search` in `spectrum`, with the lines there; bins inside
-/// `excluded` (Hz intervals) are not used.
+/// `excluded` (Hz intervals) are not used. The score is Fisher's combination of the lines'
+/// p-values in bits, less the look-elsewhere cost of the fundamentals tried (see the
+/// module documentation).
 pub fn score_fault(
     spectrum: &EnvelopeSpectrum,
     search: &CombSearch,
     excluded: &[(f64, f64)],
 ) -> FaultEvidence {
-    let comb = fault_comb(search.kind);
     let (lo, hi) = search.fundamental_hz;
-    let step = 0.5 * (LINE_TOLERANCE * lo).max(spectrum.resolution_hz / 3.0);
+    let res = spectrum.resolution_hz;
+    let min_offset = MIN_SIDEBAND_RESOLUTIONS * res;
+    let resolvable = |l: &CombLine| match l.offset {
+        LineOffset::MinusShaft | LineOffset::PlusShaft => search.shaft_ratio * lo >= min_offset,
+        LineOffset::MinusCage | LineOffset::PlusCage => search.cage_ratio * lo >= min_offset,
+        LineOffset::Harmonic | LineOffset::Half => true,
+    };
+    let comb: Vec<CombLine> = fault_comb(search.kind)
+        .iter()
+        .copied()
+        .filter(resolvable)
+        .collect();
+    let top = comb.iter().map(|l| l.harmonic).max().unwrap_or(1) as f64;
+    // The grid: half a line window at the fundamental, fine enough for the top harmonic.
+    let step = 0.5 * (LINE_TOLERANCE * lo).max(res / top);
     let count = ((hi - lo) / step).ceil() as usize + 1;
-    let independent = ((hi - lo) / (spectrum.resolution_hz / 3.0)).max(1.0);
+    // The top harmonic's line moves `top` times as fast as the fundamental: that many more
+    // independent combs.
+    let independent = ((hi - lo) * top / res).max(1.0);
     let score_at = |f: f64| -> (f64, Vec<LineEvidence>) {
         let fr = search.shaft_ratio * f;
         let ftf = search.cage_ratio * f;
-        let mut total = 0.0;
+        let mut sum_ln = 0.0;
+        let mut used = 0usize;
         let mut lines = Vec::with_capacity(comb.len());
-        for l in comb {
+        for l in &comb {
             let fl = line_frequency(l, f, fr, ftf);
             let m = if fl > 0.0 && fl < spectrum.max_hz() {
                 spectrum.measure(fl, line_half_width(spectrum, fl), excluded)
@@ -382,7 +509,8 @@ pub fn score_fault(
                 None
             };
             if let Some(m) = m {
-                total += l.weight * m.bits.max(0.0);
+                sum_ln += m.bits * std::f64::consts::LN_2;
+                used += 1;
             }
             lines.push(LineEvidence {
                 harmonic: l.harmonic,
@@ -390,7 +518,7 @@ pub fn score_fault(
                 line: m,
             });
         }
-        (total, lines)
+        (fisher_bits(used, sum_ln), lines)
     };
     let mut best_f = lo;
     let mut best_s = f64::NEG_INFINITY;
@@ -405,19 +533,30 @@ pub fn score_fault(
     let (s, lines) = score_at(best_f);
     FaultEvidence {
         kind: search.kind,
-        score: (s - independent.log2()).max(0.0),
+        score: s - independent.log2(),
         fundamental_hz: best_f,
         lines,
     }
 }
 
+/// Highest order of the shaft sidebands a fault explains: an inner-race fault turns with the
+/// shaft through the load zone, a window much shorter than a turn, so its impacts are
+/// modulated by many shaft harmonics (Randall & Antoni 2011, fig. 4); the outer race and the
+/// ball see the shaft only through unbalance and misalignment.
+pub fn explained_shaft_orders(kind: FaultKind) -> i32 {
+    match kind {
+        FaultKind::InnerRace => 4,
+        FaultKind::OuterRace | FaultKind::Ball => 2,
+    }
+}
+
 /// The frequency intervals (Hz) a fault's lines occupy at `fundamental_hz`: harmonics 1–5
-/// with ± 1 and ± 2 shaft-frequency sidebands (real loads modulate every fault with the
-/// shaft, through unbalance and misalignment), the ball's ± FTF sidebands and BSF: what a
-/// stronger fault explains and a weaker one may not use. The fault frequency fixes the
-/// harmonics, but the shaft frequency behind a sideband is known only within the rolling
-/// elements' `slip` (the fault frequency is f_r × order × (1 ± slip)), so an m-th sideband's
-/// interval is widened by m × slip × f_r.
+/// with their shaft sidebands up to [`explained_shaft_orders`] (an inner-race fault also
+/// explains the shaft harmonics themselves, its load-zone modulation), the ball's ± FTF and
+/// ± 2 FTF sidebands and BSF: what a stronger fault explains and a weaker one may not use.
+/// The fault frequency fixes the harmonics, but the shaft frequency behind a sideband is
+/// known only within the rolling elements' `slip` (the fault frequency is
+/// f_r × order × (1 ± slip)), so an m-th sideband's interval is widened by m × slip × f_r.
 pub fn explained_intervals(
     spectrum: &EnvelopeSpectrum,
     search: &CombSearch,
@@ -426,15 +565,25 @@ pub fn explained_intervals(
 ) -> Vec<(f64, f64)> {
     let fr = search.shaft_ratio * fundamental_hz;
     let ftf = search.cage_ratio * fundamental_hz;
+    let orders = explained_shaft_orders(search.kind);
+    let first = if search.kind == FaultKind::InnerRace {
+        0
+    } else {
+        1
+    };
     let mut centres: Vec<(f64, f64)> = Vec::new();
-    for h in 1..=5u32 {
+    for h in first..=5u32 {
         let base = h as f64 * fundamental_hz;
-        for m in -2i32..=2 {
+        for m in -orders..=orders {
+            if h == 0 && m <= 0 {
+                continue;
+            }
             centres.push((base + m as f64 * fr, m.unsigned_abs() as f64 * slip * fr));
         }
-        if search.kind == FaultKind::Ball {
-            centres.push((base - ftf, slip * ftf));
-            centres.push((base + ftf, slip * ftf));
+        if search.kind == FaultKind::Ball && h > 0 {
+            for m in [-2.0, -1.0, 1.0, 2.0] {
+                centres.push((base + m * ftf, f64::abs(m) * slip * ftf));
+            }
         }
     }
     if search.kind == FaultKind::Ball {
@@ -448,4 +597,106 @@ pub fn explained_intervals(
             (f - w, f + w)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fisher_bits_match_scipy() {
+        // −log2(scipy.special.gammaincc(n, x)), SciPy 1.17.1.
+        for (n, x, want) in [
+            (1, 5.0, 7.213_475_204_444_816_5),
+            (3, 10.0, 8.496_213_071_326_746),
+            (9, 40.0, 30.120_108_460_623_904),
+            (10, 300.0, 377.174_485_973_015_4),
+        ] {
+            let got = fisher_bits(n, x);
+            assert!(
+                (got - want).abs() < 1e-9 * want,
+                "n {n}, x {x}: {got} vs {want}"
+            );
+        }
+        assert_eq!(fisher_bits(0, 3.0), 0.0);
+        assert_eq!(fisher_bits(2, 0.0), 0.0);
+    }
+
+    #[test]
+    fn window_max_bits_closed_form() {
+        // A single point: P(Exp(1) > z) = e^(−z), z / ln 2 bits.
+        let z = 7.0;
+        assert!((window_max_bits(z, 0.0) - z / std::f64::consts::LN_2).abs() < 1e-12);
+        // Two resolutions at z = 6: 1 + 2·√(2π) = 6.013 looks.
+        let looks = 1.0 + 2.0 * (2.0 * std::f64::consts::PI).sqrt();
+        let want = (6.0 - looks.ln()) / std::f64::consts::LN_2;
+        assert!((window_max_bits(6.0, 2.0) - want).abs() < 1e-12);
+        assert_eq!(window_max_bits(-1.0, 3.0), 0.0);
+        assert_eq!(window_max_bits(0.5, 3.0), 0.0);
+    }
+
+    /// A pseudo-random Gaussian sequence (xorshift + Box–Muller), independent of `rand`.
+    fn gaussian(n: usize, mut state: u64) -> Vec<f64> {
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let (u, v) = (next().max(1e-300), next());
+                (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn noise_envelope_floor_is_calibrated() {
+        // White noise: z = ln2 (E/floor)² at bins one resolution apart is a unit
+        // exponential, for short and long records and narrow and full bands (mean 1,
+        // P(z > 4) = e^−4 = 0.0183).
+        let fs = 12_000.0;
+        for (n, band) in [(1_200, (0.0, 6_000.0)), (12_000, (3_000.0, 3_750.0))] {
+            let mut z = Vec::new();
+            for seed in 0..30u64 {
+                let x = gaussian(n, 0x9e37_79b9_7f4a_7c15 ^ (seed + 1));
+                let s = squared_envelope(&x, fs, band, 600.0).unwrap();
+                let stride = (s.resolution_hz / s.step_hz).round() as usize;
+                for k in (0..s.values.len()).step_by(stride.max(1)) {
+                    let f = s.frequency_hz(k);
+                    if f > 40.0 && f < 500.0 {
+                        let r = s.values[k] / s.floor[k];
+                        z.push(std::f64::consts::LN_2 * r * r);
+                    }
+                }
+            }
+            let mean = z.iter().sum::<f64>() / z.len() as f64;
+            let tail = z.iter().filter(|&&v| v > 4.0).count() as f64 / z.len() as f64;
+            assert!((mean - 1.0).abs() < 0.08, "n {n}: mean {mean}");
+            assert!((tail - 0.0183).abs() < 0.008, "n {n}: P(z > 4) = {tail}");
+        }
+    }
+
+    #[test]
+    fn noise_scores_stay_below_their_nominal_tail() {
+        // Under noise a score of s bits has probability about 2^−s: of 40 records, at
+        // most a few reach 4 bits (nominal 1/16), none reaches 12.
+        let fs = 12_000.0;
+        let search = CombSearch {
+            kind: FaultKind::InnerRace,
+            fundamental_hz: (155.0, 168.0),
+            shaft_ratio: 1.0 / 5.415,
+            cage_ratio: 0.398 / 5.415,
+        };
+        let mut above4 = 0;
+        for seed in 0..40u64 {
+            let x = gaussian(6_000, 0x2545_f491_4f6c_dd1d ^ (seed + 1));
+            let s = squared_envelope(&x, fs, (0.0, 6_000.0), 600.0).unwrap();
+            let e = score_fault(&s, &search, &[]);
+            assert!(e.score < 12.0, "seed {seed}: {}", e.score);
+            above4 += usize::from(e.score >= 4.0);
+        }
+        assert!(above4 <= 8, "{above4} of 40 noise records reach 4 bits");
+    }
 }

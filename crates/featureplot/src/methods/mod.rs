@@ -1,16 +1,19 @@
 //! The analysis methods of the diagnosis pipeline ([`crate::pipeline`]), each usable on its
 //! own: the fast kurtogram and spectral kurtosis ([`kurtogram`](mod@kurtogram)), the squared envelope
-//! spectrum with fault-line evidence ([`envelope`]) and the shaft-speed refinement
+//! spectrum with fault-line evidence ([`envelope`]), the demodulation band chosen by that
+//! evidence ([`bands`]) and the shaft-speed refinement
 //! ([`speed`]). The feature plot ([`crate::feature_plot`](mod@crate::feature_plot), [`crate::analysis`]) is the
 //! fourth method.
 
+pub mod bands;
 pub mod envelope;
 pub mod kurtogram;
 pub mod speed;
 
+pub use bands::{search_bands, tree_bands, BandSearch, DemodulationBand};
 pub use envelope::{
-    fault_comb, score_fault, squared_envelope, CombLine, CombSearch, EnvelopeSpectrum,
-    FaultEvidence, LineEvidence, LineMeasurement, LineOffset,
+    fault_comb, fisher_bits, score_fault, squared_envelope, CombLine, CombSearch, EnvelopeSpectrum,
+    FaultEvidence, LineEvidence, LineMeasurement, LineOffset, SignalSpectrum,
 };
 pub use kurtogram::{kurtogram, spectral_kurtosis_stft, Kurtogram, KurtogramBand, KurtogramLevel};
 pub use speed::{refine_shaft_speed, SpeedEstimate};

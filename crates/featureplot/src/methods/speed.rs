@@ -74,7 +74,7 @@ pub fn refine_shaft_speed(
         (((harmonics as f64 + 1.0) * high_hz / resolution).ceil() as usize + 1).min(n / 2 + 1);
     let reach = (keep + floor_bins).min(n / 2 + 1);
     let values: Vec<f64> = buf[..reach].iter().map(|c| c.norm()).collect();
-    let floor = running_median(&values, floor_bins, keep);
+    let floor = running_median(&values, floor_bins, keep, 1);
     let spectrum = EnvelopeSpectrum {
         band_hz: (0.0, fs / 2.0),
         step_hz: resolution,

@@ -1,19 +1,23 @@
 //! The decision: one verdict from all the evidence.
 //!
 //! 1. Each method's score for each fault is divided by that method's threshold for that
-//!    fault ([`Thresholds`], calibrated on healthy records only): a *margin*, ≥ 1 where the
-//!    method alone would call the fault.
+//!    fault ([`Thresholds`]): a *margin*, ≥ 1 where the method alone would call the fault.
 //! 2. A fault's margin is the largest of its methods' margins: one method that sees a fault
-//!    clearly suffices (the methods see different things: the whole band, the most
-//!    impulsive band, the periodicity of the rectified signal).
-//! 3. The fault with the largest margin is the verdict if its margin reaches 1; otherwise
-//!    the bearing is healthy.
-//! 4. A second fault is reported (`multiple`) only when it has support of its own: its
-//!    envelope scores recomputed without every line the first fault explains (harmonics 1–5
-//!    and their ± 1, 2 shaft sidebands) still reach the threshold and at least
-//!    [`DOMINANCE`] of the first fault's margin. A fractional harmonic, a shared harmonic
-//!    (3·BPFO ≈ 2·BPFI in deep-groove bearings) or a sideband of the first fault does not
-//!    count, nor the modulation products a strong fault spreads over its envelope spectrum.
+//!    clearly suffices (the methods see different things: the whole band, the band where
+//!    the fault's lines are clearest, the periodicity of the rectified signal).
+//! 3. No margin reaching 1: the bearing is healthy.
+//! 4. Several faults reaching 1: each is scored again without every line the others explain
+//!    (harmonics 1–5 and their ± 1, 2 shaft sidebands, the ball's cage sidebands): its *own
+//!    margin*. A strong fault fills its envelope spectrum with modulation products, and a
+//!    comb of another fault can find enough of them (BPFO + f_r lies within 3 % of the
+//!    ball-fault frequency 2·BSF of a 6205, and so do its harmonics), but the comb that
+//!    explains the other's lines keeps its own evidence when the other's lines are taken
+//!    away, while the other does not. The verdict is the fault with the largest margin among
+//!    those whose own margin reaches 1 (or, when none does, the largest margin).
+//! 5. A second fault is reported (`multiple`) only when it has support of its own: its own
+//!    margin without the reported faults' lines reaches 1 and at least [`DOMINANCE`] of the
+//!    first fault's margin. A fractional harmonic, a shared harmonic (3·BPFO ≈ 2·BPFI in
+//!    deep-groove bearings) or a sideband of the first fault does not count.
 
 use crate::diagnosis::{FaultKind, Verdict};
 use crate::pipeline::evidence::{Method, MethodEvidence};
@@ -31,22 +35,25 @@ pub const DOMINANCE: f64 = 0.25;
 pub struct Thresholds {
     /// Whole-band whitened envelope: inner race, outer race, ball.
     pub envelope_whitened: [f64; 3],
-    /// Kurtogram-band envelope: inner race, outer race, ball.
-    pub envelope_kurtogram: [f64; 3],
+    /// Best band of the tree: inner race, outer race, ball.
+    pub envelope_bands: [f64; 3],
     /// Feature plot (the same threshold for every fault, [`crate::DEFAULT_THRESHOLD`]).
     pub feature_plot: f64,
 }
 
-/// The calibrated thresholds: `cargo run --release --example threshold_calibration` runs the
-/// pipeline on healthy records only (synthetic healthy machines, and the real healthy
-/// baseline when `MACHDIAG_CWRU_DIR` is set) and prints, per method and fault, the largest
-/// healthy score; each threshold is that value × 1.25, rounded up to an integer (a margin
-/// for healthy machines unlike any in the calibration). See docs/CLI.md.
+/// The envelope methods' threshold in bits. Their scores are −log₂ of the chance that a
+/// noise envelope scores as high ([`crate::methods::envelope`]), so 20 bits is a nominal
+/// false-alarm probability of 10⁻⁶ per fault and method; real healthy machines are not
+/// Gaussian noise, and `cargo run --release --example threshold_calibration` checks the
+/// threshold against healthy records only (synthetic healthy machines, and the real
+/// healthy baseline when `MACHDIAG_CWRU_DIR` is set): it prints, per method and fault, the
+/// largest healthy score, which must stay below 1/1.25 of the threshold (docs/CLI.md).
+pub const ENVELOPE_BITS: f64 = 20.0;
+
+/// The calibrated thresholds.
 pub const CALIBRATED: Thresholds = Thresholds {
-    // Largest healthy scores: 26.66 / 17.33 / 29.05 (synthetic), 17.86 / 13.19 / 22.46 (real).
-    envelope_whitened: [34.0, 22.0, 37.0],
-    // Largest healthy scores: 26.84 / 16.67 / 29.05 (synthetic), 17.96 / 13.19 / 22.46 (real).
-    envelope_kurtogram: [34.0, 21.0, 37.0],
+    envelope_whitened: [ENVELOPE_BITS; 3],
+    envelope_bands: [ENVELOPE_BITS; 3],
     feature_plot: crate::diagnosis::DEFAULT_THRESHOLD,
 };
 
@@ -56,7 +63,7 @@ impl Thresholds {
         let i = fault_index(kind);
         match method {
             Method::EnvelopeWhitened => self.envelope_whitened[i],
-            Method::EnvelopeKurtogram => self.envelope_kurtogram[i],
+            Method::EnvelopeBands => self.envelope_bands[i],
             Method::FeaturePlot => self.feature_plot,
         }
     }
@@ -142,14 +149,47 @@ pub fn decide(
             })
             .collect();
     faults.sort_by(|a, b| b.margin.total_cmp(&a.margin));
-    let strongest = faults[0].clone();
-    if strongest.margin < 1.0 {
+    if faults[0].margin < 1.0 {
         return Decision {
             verdict: Verdict::Healthy,
-            margin: strongest.margin,
+            margin: faults[0].margin,
             faults,
         };
     }
+    // The support of `kind` once the lines of every fault in `others` are taken away: the
+    // weakest remaining margin over those faults, the best over the methods.
+    let support = |kind: FaultKind, others: &[FaultKind]| -> f64 {
+        methods
+            .iter()
+            .filter_map(|m| {
+                others
+                    .iter()
+                    .map(|&a| own_margin(m.method, kind, a))
+                    .try_fold(f64::INFINITY, |acc, v| v.map(|v| acc.min(v)))
+            })
+            .fold(0.0, f64::max)
+    };
+    let detected: Vec<FaultKind> = faults
+        .iter()
+        .filter(|f| f.margin >= 1.0)
+        .map(|f| f.kind)
+        .collect();
+    // The primary fault: the largest margin among the detected faults that keep their own
+    // support without the others' lines (faults are sorted by margin).
+    let primary = if detected.len() > 1 {
+        let own: Vec<f64> = detected
+            .iter()
+            .map(|&k| {
+                let others: Vec<FaultKind> = detected.iter().copied().filter(|&o| o != k).collect();
+                support(k, &others)
+            })
+            .collect();
+        own.iter().position(|&v| v >= 1.0).unwrap_or(0)
+    } else {
+        0
+    };
+    faults[..=primary].rotate_right(1);
+    let strongest = faults[0].clone();
     faults[0].reported = true;
     let mut reported = vec![strongest.kind];
     for i in 1..faults.len() {
@@ -157,17 +197,7 @@ pub fn decide(
             continue;
         }
         let kind = faults[i].kind;
-        // Its support once every reported fault's lines are taken away: the weakest
-        // remaining margin over the reported faults, the best over the methods.
-        let own = methods
-            .iter()
-            .filter_map(|m| {
-                reported
-                    .iter()
-                    .map(|&a| own_margin(m.method, kind, a))
-                    .try_fold(f64::INFINITY, |acc, v| v.map(|v| acc.min(v)))
-            })
-            .fold(0.0, f64::max);
+        let own = support(kind, &reported);
         faults[i].own_margin = own;
         if own >= 1.0 && own >= DOMINANCE * strongest.margin {
             faults[i].reported = true;

@@ -10,8 +10,9 @@ use crate::methods::envelope::LineEvidence;
 pub enum Method {
     /// Squared envelope spectrum of the cepstrum-prewhitened signal, whole band.
     EnvelopeWhitened,
-    /// Squared envelope spectrum of the prewhitened signal in the kurtogram's band.
-    EnvelopeKurtogram,
+    /// Squared envelope spectrum of the prewhitened signal in the band of the 1/3-binary tree
+    /// where the fault's lines are clearest ([`crate::methods::bands`]).
+    EnvelopeBands,
     /// The dissertation's frequency feature plot of the prewhitened, rectified signal.
     FeaturePlot,
 }
@@ -21,7 +22,7 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::EnvelopeWhitened => "envelope_whitened",
-            Method::EnvelopeKurtogram => "envelope_kurtogram",
+            Method::EnvelopeBands => "envelope_bands",
             Method::FeaturePlot => "feature_plot",
         }
     }
@@ -29,7 +30,7 @@ impl Method {
     /// Every method, in the order the pipeline runs them.
     pub const ALL: [Method; 3] = [
         Method::EnvelopeWhitened,
-        Method::EnvelopeKurtogram,
+        Method::EnvelopeBands,
         Method::FeaturePlot,
     ];
 }
@@ -51,6 +52,8 @@ pub struct MethodFault {
     pub fundamental_hz: f64,
     /// The lines behind an envelope score (empty for the feature plot).
     pub lines: Vec<LineEvidence>,
+    /// The band whose envelope gave the score (Hz), for the envelope methods.
+    pub band_hz: Option<(f64, f64)>,
 }
 
 /// Everything one method found.
@@ -59,7 +62,7 @@ pub struct MethodFault {
 pub struct MethodEvidence {
     /// The method.
     pub method: Method,
-    /// The demodulated band (Hz), for the envelope methods.
+    /// The demodulated band (Hz), for the whole-band envelope method.
     pub band_hz: Option<(f64, f64)>,
     /// One entry per bearing fault.
     pub faults: Vec<MethodFault>,

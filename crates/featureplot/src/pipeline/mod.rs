@@ -42,8 +42,9 @@ use crate::analysis::{AnalysisResult, BearingAnalysis};
 use crate::diagnosis::{FaultKind, Verdict};
 use crate::error::FeatureError;
 use crate::kinematics::{BearingKinematics, FaultFrequencies};
+use crate::methods::bands::{search_bands, tree_bands, BandSearch, MAX_BAND_LEVEL};
 use crate::methods::envelope::{
-    explained_intervals, score_fault, squared_envelope, CombSearch, EnvelopeSpectrum,
+    explained_intervals, score_fault, CombSearch, EnvelopeSpectrum, FaultEvidence, SignalSpectrum,
 };
 use crate::methods::kurtogram::{kurtogram, max_level, Kurtogram, KurtogramBand};
 use crate::methods::speed::{refine_shaft_speed, SpeedEstimate};
@@ -162,14 +163,18 @@ pub struct DiagnosisReport {
     pub shaft_hz: f64,
     /// Fault frequencies at that speed.
     pub fault_frequencies: FaultFrequencies,
-    /// The kurtogram of the prewhitened signal.
+    /// The kurtogram of the prewhitened signal (reported: the bands are chosen by the fault
+    /// evidence, [`crate::methods::bands`]).
     pub kurtogram: Kurtogram,
-    /// Its selected band.
+    /// Its most impulsive band.
     pub band: KurtogramBand,
-    /// The kurtogram band's squared envelope spectrum (the figure's main panel).
+    /// The squared envelope spectrum of the strongest fault's best band (the figure's main
+    /// panel).
     pub envelope: EnvelopeSpectrum,
     /// The whole-band squared envelope spectrum.
     pub envelope_whitened: EnvelopeSpectrum,
+    /// The band search: every band's spectrum and each fault's best band.
+    pub bands: BandSearch,
     /// The evidence of each method.
     pub methods: Vec<MethodEvidence>,
     /// The feature plot's own result, when it ran.
@@ -287,9 +292,16 @@ impl BearingDiagnosis {
         let max_hz = (3.0 * f_max + shaft_range.1) * 1.05;
         // 3. Prewhitening.
         let white = whiten(signal);
-        // 4. Methods.
-        let whole = squared_envelope(&white, fs, (0.0, nyquist), max_hz)?;
+        // 4. Methods: the whole band, every band of the tree, the kurtogram (reported).
+        let spectrum = SignalSpectrum::new(&white, fs);
+        let whole = spectrum.squared_envelope((0.0, nyquist), max_hz)?;
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
+        let bands = search_bands(
+            &spectrum,
+            &tree_bands(fs, min_band, MAX_BAND_LEVEL),
+            &searches,
+            max_hz,
+        )?;
         let depth =
             ((nyquist / min_band).log2().floor().max(1.0) as usize).min(max_level(signal.len()));
         let kgram = kurtogram(&white, fs, depth)?;
@@ -299,10 +311,20 @@ impl BearingDiagnosis {
             bandwidth_hz: nyquist,
             kurtosis: 0.0,
         });
-        let banded = squared_envelope(&white, fs, band.edges_hz(), max_hz)?;
         let mut methods = vec![
             self.envelope_evidence(Method::EnvelopeWhitened, &whole, &searches),
-            self.envelope_evidence(Method::EnvelopeKurtogram, &banded, &searches),
+            MethodEvidence {
+                method: Method::EnvelopeBands,
+                band_hz: None,
+                faults: searches
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| {
+                        let (b, _, e) = bands.best_of(i);
+                        self.method_fault(Method::EnvelopeBands, s, e, (b.low_hz, b.high_hz))
+                    })
+                    .collect(),
+            },
         ];
         let (plot, skipped) = if self.feature_plot {
             match BearingAnalysis::new(self.kinematics, shaft).and_then(|a| a.run(signal, fs, None))
@@ -328,15 +350,19 @@ impl BearingDiagnosis {
                         margin: i.value / t,
                         fundamental_hz: i.peak_frequency_hz,
                         lines: Vec::new(),
+                        band_hz: None,
                     })
                     .collect(),
             });
         }
         // 5. Decision.
+        let index = |k: FaultKind| searches.iter().position(|s| s.kind == k);
         let own = |method: Method, weaker: FaultKind, stronger: FaultKind| -> Option<f64> {
-            let spec = match method {
-                Method::EnvelopeWhitened => &whole,
-                Method::EnvelopeKurtogram => &banded,
+            let (spec, cost) = match method {
+                Method::EnvelopeWhitened => (&whole, 0.0),
+                // The weaker fault in its own best band, the stronger fault's lines at the
+                // fundamental the stronger fault shows there taken away.
+                Method::EnvelopeBands => (bands.best_of(index(weaker)?).1, bands.cost_bits),
                 Method::FeaturePlot => {
                     // The feature plot's own isolation (fractional harmonics) decides.
                     let r = plot.as_ref()?;
@@ -348,29 +374,54 @@ impl BearingDiagnosis {
                     });
                 }
             };
-            let ev = methods.iter().find(|m| m.method == method)?;
-            let strong = ev.fault(stronger)?;
-            let strong_search = searches.iter().find(|s| s.kind == stronger)?;
-            let weak_search = searches.iter().find(|s| s.kind == weaker)?;
+            let strong_search = &searches[index(stronger)?];
+            let weak_search = &searches[index(weaker)?];
+            let strong = score_fault(spec, strong_search, &[]);
             let excluded =
                 explained_intervals(spec, strong_search, strong.fundamental_hz, self.slip);
             let again = score_fault(spec, weak_search, &excluded);
-            Some(again.score / self.thresholds.get(method, weaker))
+            Some((again.score - cost) / self.thresholds.get(method, weaker))
         };
         let decision = decide(&methods, own);
+        // The spectrum of the verdict's fault (the strongest fault's best band).
+        let shown = decision
+            .faults
+            .first()
+            .and_then(|f| index(f.kind))
+            .map_or_else(|| whole.clone(), |i| bands.best_of(i).1.clone());
         Ok(DiagnosisReport {
             speed,
             shaft_hz: shaft,
             fault_frequencies: freqs,
             kurtogram: kgram,
             band,
-            envelope: banded,
+            envelope: shown,
             envelope_whitened: whole,
+            bands,
             methods,
             feature_plot: plot,
             feature_plot_skipped: skipped,
             decision,
         })
+    }
+
+    fn method_fault(
+        &self,
+        method: Method,
+        search: &CombSearch,
+        e: &FaultEvidence,
+        band: (f64, f64),
+    ) -> MethodFault {
+        let t = self.thresholds.get(method, search.kind);
+        MethodFault {
+            kind: search.kind,
+            score: e.score,
+            threshold: t,
+            margin: e.score / t,
+            fundamental_hz: e.fundamental_hz,
+            lines: e.lines.clone(),
+            band_hz: Some(band),
+        }
     }
 
     fn envelope_evidence(
@@ -385,16 +436,7 @@ impl BearingDiagnosis {
             faults: searches
                 .iter()
                 .map(|s| {
-                    let e = score_fault(spectrum, s, &[]);
-                    let t = self.thresholds.get(method, s.kind);
-                    MethodFault {
-                        kind: s.kind,
-                        score: e.score,
-                        threshold: t,
-                        margin: e.score / t,
-                        fundamental_hz: e.fundamental_hz,
-                        lines: e.lines,
-                    }
+                    self.method_fault(method, s, &score_fault(spectrum, s, &[]), spectrum.band_hz)
                 })
                 .collect(),
         }

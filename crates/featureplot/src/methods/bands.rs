@@ -1,0 +1,207 @@
+//! The demodulation band chosen by the fault evidence itself.
+//!
+//! A localized fault's impacts ring the structure's resonances; the band around the
+//! resonance they excite best carries the clearest envelope. The kurtogram picks the band
+//! whose signal is most impulsive, but impulsiveness is not periodicity: a few random
+//! shocks, or electrical spikes near the anti-alias edge, can win it. Targeted band selection
+//! (Smith, Borghesani, Ni, Wang & Peng, "Optimal demodulation-band selection for
+//! envelope-based diagnostics", MSSP, 2019) instead scores each candidate band by the
+//! fault lines its squared envelope spectrum shows. Here the candidates are the bands of the
+//! fast kurtogram's 1/3-binary tree (levels 0, 1, 1.6, 2, 2.6, …: widths f_s/2, f_s/4, f_s/6,
+//! f_s/8, …) no narrower than a minimum width, and each fault keeps its best band. Trying
+//! B bands is paid for with log₂ B bits (the look-elsewhere effect), so the search's score
+//! stays on the scale of [`crate::methods::envelope`]'s: about −log₂ of the chance that noise
+//! scores as high.
+
+use crate::error::FeatureError;
+use crate::methods::envelope::{
+    score_fault, CombSearch, EnvelopeSpectrum, FaultEvidence, SignalSpectrum,
+};
+
+/// The deepest level of the band tree searched (bands f_s/32 wide): finer bands hold too few
+/// bins of a resonance to carry an envelope, and every level doubles the look-elsewhere
+/// cost.
+pub const MAX_BAND_LEVEL: u32 = 4;
+
+/// One candidate band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct DemodulationBand {
+    /// Level in the 1/3-binary tree (width f_s / 2^(level + 1)).
+    pub level: f64,
+    /// Lower edge (Hz).
+    pub low_hz: f64,
+    /// Upper edge (Hz).
+    pub high_hz: f64,
+}
+
+/// The bands of the 1/3-binary tree, levels 0 ..= `max_level`, at least `min_width_hz`
+/// wide (the whole band [0, f_s/2] always).
+pub fn tree_bands(fs: f64, min_width_hz: f64, max_level: u32) -> Vec<DemodulationBand> {
+    let nyquist = fs / 2.0;
+    let mut out = vec![DemodulationBand {
+        level: 0.0,
+        low_hz: 0.0,
+        high_hz: nyquist,
+    }];
+    for level in 1..=max_level {
+        // The ternary split of the level above, then the binary split of this level.
+        for (parts, lev) in [
+            (3 * (1u32 << (level - 1)), (level - 1) as f64 + 3f64.log2()),
+            (1u32 << level, level as f64),
+        ] {
+            if lev > max_level as f64 {
+                continue;
+            }
+            let width = nyquist / parts as f64;
+            if width < min_width_hz {
+                continue;
+            }
+            out.extend((0..parts).map(|i| DemodulationBand {
+                level: lev,
+                low_hz: i as f64 * width,
+                high_hz: (i + 1) as f64 * width,
+            }));
+        }
+    }
+    out.sort_by(|a, b| {
+        a.level
+            .total_cmp(&b.level)
+            .then(a.low_hz.total_cmp(&b.low_hz))
+    });
+    out
+}
+
+/// What the band search found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandSearch {
+    /// The candidate bands.
+    pub bands: Vec<DemodulationBand>,
+    /// Their squared envelope spectra, in the same order.
+    pub spectra: Vec<EnvelopeSpectrum>,
+    /// Per fault (in the order of the searches): the index of its best band and its
+    /// evidence there, the score already reduced by [`BandSearch::cost_bits`].
+    pub best: Vec<(usize, FaultEvidence)>,
+    /// log₂ of the number of bands: the look-elsewhere cost of the search.
+    pub cost_bits: f64,
+}
+
+impl BandSearch {
+    /// The best band and evidence of the fault searched by `searches[i]`.
+    pub fn best_of(&self, i: usize) -> (&DemodulationBand, &EnvelopeSpectrum, &FaultEvidence) {
+        let (b, ref e) = self.best[i];
+        (&self.bands[b], &self.spectra[b], e)
+    }
+}
+
+/// Scores every fault of `searches` in every band of `bands` (squared envelope spectra up to
+/// `max_hz` formed from `spectrum`) and keeps each fault's best band.
+///
+/// # Errors
+///
+/// [`FeatureError::InvalidBand`] when `bands` is empty or holds a malformed band.
+pub fn search_bands(
+    spectrum: &SignalSpectrum,
+    bands: &[DemodulationBand],
+    searches: &[CombSearch],
+    max_hz: f64,
+) -> Result<BandSearch, FeatureError> {
+    if bands.is_empty() {
+        return Err(FeatureError::InvalidBand {
+            low_hz: f64::NAN,
+            high_hz: f64::NAN,
+        });
+    }
+    let spectra = bands
+        .iter()
+        .map(|b| spectrum.squared_envelope((b.low_hz, b.high_hz), max_hz))
+        .collect::<Result<Vec<_>, _>>()?;
+    let cost = (bands.len() as f64).log2();
+    let best = searches
+        .iter()
+        .map(|s| {
+            spectra
+                .iter()
+                .enumerate()
+                .map(|(i, spec)| (i, score_fault(spec, s, &[])))
+                .max_by(|a, b| a.1.score.total_cmp(&b.1.score))
+                .map(|(i, mut e)| {
+                    e.score -= cost;
+                    (i, e)
+                })
+                .expect("at least one band")
+        })
+        .collect();
+    Ok(BandSearch {
+        bands: bands.to_vec(),
+        spectra,
+        best,
+        cost_bits: cost,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tree_bands_partition_each_level() {
+        let b = tree_bands(12_000.0, 700.0, MAX_BAND_LEVEL);
+        // Levels 0, 1, 1.6, 2, 2.6, 3 (750 Hz); 500 Hz and 375 Hz bands are too narrow.
+        assert_eq!(b.len(), 1 + 2 + 3 + 4 + 6 + 8);
+        for level in [0.0, 1.0, 3f64.log2(), 2.0, 1.0 + 3f64.log2(), 3.0] {
+            let at: Vec<_> = b.iter().filter(|x| x.level == level).collect();
+            let width = 6_000.0 / 2f64.powf(level);
+            assert!(at
+                .iter()
+                .all(|x| (x.high_hz - x.low_hz - width).abs() < 1e-9));
+            let total: f64 = at.iter().map(|x| x.high_hz - x.low_hz).sum();
+            assert!((total - 6_000.0).abs() < 1e-9, "level {level}");
+        }
+    }
+
+    #[test]
+    fn the_resonance_band_wins() {
+        // Impacts at 100 Hz ringing a 3.3 kHz resonance, under white noise ten times stronger
+        // elsewhere: the best band holds the resonance and scores far more than the whole
+        // band does.
+        let fs = 12_000.0;
+        let n = 24_000;
+        let mut state = 0x1234_5678_9abc_def1u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut x: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
+        let (f_fault, f_res, zeta) = (100.0, 3_300.0, 0.02);
+        let period = (fs / f_fault) as usize;
+        for start in (0..n).step_by(period) {
+            for (k, v) in x[start..].iter_mut().take(200).enumerate() {
+                let t = k as f64 / fs;
+                *v += (-zeta * 2.0 * std::f64::consts::PI * f_res * t).exp()
+                    * (2.0 * std::f64::consts::PI * f_res * t).sin();
+            }
+        }
+        let spectrum = SignalSpectrum::new(&x, fs);
+        let search = CombSearch {
+            kind: crate::FaultKind::OuterRace,
+            fundamental_hz: (97.0, 103.0),
+            shaft_ratio: 0.28,
+            cage_ratio: 0.11,
+        };
+        let bands = tree_bands(fs, 500.0, MAX_BAND_LEVEL);
+        let found = search_bands(&spectrum, &bands, &[search], 400.0).unwrap();
+        let (band, _, e) = found.best_of(0);
+        assert!(band.low_hz <= f_res && band.high_hz >= f_res, "{band:?}");
+        assert!(band.level > 0.0);
+        let whole = score_fault(&found.spectra[0], &search, &[]).score;
+        assert!(
+            e.score > whole + 10.0,
+            "best {} vs whole band {whole}",
+            e.score
+        );
+        assert!((e.fundamental_hz - f_fault).abs() < 0.5);
+    }
+}
