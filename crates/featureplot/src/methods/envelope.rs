@@ -345,6 +345,9 @@ pub enum LineOffset {
     PlusCage,
     /// f/2: the ball spin frequency (a ball fault striking one race harder).
     Half,
+    /// h·FTF: the cage frequency's harmonic h (a faulty ball, carried round by the cage,
+    /// strikes hardest while it passes the load zone).
+    Cage,
 }
 
 /// A line of a fault's comb: harmonic number and offset.
@@ -364,6 +367,23 @@ const fn line(harmonic: u32, offset: LineOffset) -> CombLine {
 /// sidebands, ball with ± FTF sidebands and the ball spin frequency BSF = f/2; outer race on
 /// a stationary load without sidebands).
 pub fn fault_comb(kind: FaultKind) -> &'static [CombLine] {
+    fault_combs(kind)[0]
+}
+
+/// The cage comb of a ball fault: FTF and its harmonics 2 and 3. The faulty ball turns with
+/// the cage and strikes hard only while it passes the load zone, so its impacts are
+/// amplitude-modulated at the cage frequency (Randall & Antoni 2011, § 2.2), and in many
+/// recordings the envelope shows that modulation more clearly than the ball-spin lines.
+pub const CAGE_COMB: [CombLine; 3] = [
+    line(1, LineOffset::Cage),
+    line(2, LineOffset::Cage),
+    line(3, LineOffset::Cage),
+];
+
+/// Every comb of a fault: the fault's own lines ([`fault_comb`]) and, for a ball fault, the
+/// cage comb ([`CAGE_COMB`]). A fault's score is its best comb's, less log₂ of the number
+/// of combs tried.
+pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
     use LineOffset::*;
     const OUTER: [CombLine; 3] = [line(1, Harmonic), line(2, Harmonic), line(3, Harmonic)];
     const INNER: [CombLine; 9] = [
@@ -389,10 +409,13 @@ pub fn fault_comb(kind: FaultKind) -> &'static [CombLine] {
         line(3, PlusCage),
         line(1, Half),
     ];
+    const OUTER_COMBS: [&[CombLine]; 1] = [&OUTER];
+    const INNER_COMBS: [&[CombLine]; 1] = [&INNER];
+    const BALL_COMBS: [&[CombLine]; 2] = [&BALL, &CAGE_COMB];
     match kind {
-        FaultKind::OuterRace => &OUTER,
-        FaultKind::InnerRace => &INNER,
-        FaultKind::Ball => &BALL,
+        FaultKind::OuterRace => &OUTER_COMBS,
+        FaultKind::InnerRace => &INNER_COMBS,
+        FaultKind::Ball => &BALL_COMBS,
     }
 }
 
@@ -406,7 +429,23 @@ pub fn line_frequency(l: &CombLine, f: f64, fr: f64, ftf: f64) -> f64 {
         LineOffset::MinusCage => h - ftf,
         LineOffset::PlusCage => h + ftf,
         LineOffset::Half => 0.5 * f,
+        LineOffset::Cage => l.harmonic as f64 * ftf,
     }
+}
+
+/// How fast a comb line moves with the fundamental: d(line frequency)/d f.
+fn line_rate(l: &CombLine, search: &CombSearch) -> f64 {
+    let h = l.harmonic as f64;
+    match l.offset {
+        LineOffset::Harmonic => h,
+        LineOffset::MinusShaft => h - search.shaft_ratio,
+        LineOffset::PlusShaft => h + search.shaft_ratio,
+        LineOffset::MinusCage => h - search.cage_ratio,
+        LineOffset::PlusCage => h + search.cage_ratio,
+        LineOffset::Half => 0.5,
+        LineOffset::Cage => h * search.cage_ratio,
+    }
+    .abs()
 }
 
 /// The search window's half-width of a line at `f_hz` (Hz).
@@ -475,25 +514,53 @@ pub fn score_fault(
     search: &CombSearch,
     excluded: &[(f64, f64)],
 ) -> FaultEvidence {
+    let combs = fault_combs(search.kind);
+    let cost = (combs.len() as f64).log2();
+    combs
+        .iter()
+        .filter_map(|comb| score_comb(spectrum, search, comb, excluded))
+        .max_by(|a, b| a.score.total_cmp(&b.score))
+        .map(|mut e| {
+            e.score -= cost;
+            e
+        })
+        .unwrap_or(FaultEvidence {
+            kind: search.kind,
+            score: 0.0,
+            fundamental_hz: 0.5 * (search.fundamental_hz.0 + search.fundamental_hz.1),
+            lines: Vec::new(),
+        })
+}
+
+/// One comb's best fundamental; `None` when the record resolves none of its lines.
+fn score_comb(
+    spectrum: &EnvelopeSpectrum,
+    search: &CombSearch,
+    comb: &[CombLine],
+    excluded: &[(f64, f64)],
+) -> Option<FaultEvidence> {
     let (lo, hi) = search.fundamental_hz;
     let res = spectrum.resolution_hz;
     let min_offset = MIN_SIDEBAND_RESOLUTIONS * res;
+    let ftf = search.cage_ratio * lo;
     let resolvable = |l: &CombLine| match l.offset {
         LineOffset::MinusShaft | LineOffset::PlusShaft => search.shaft_ratio * lo >= min_offset,
-        LineOffset::MinusCage | LineOffset::PlusCage => search.cage_ratio * lo >= min_offset,
+        LineOffset::MinusCage | LineOffset::PlusCage | LineOffset::Cage => ftf >= min_offset,
         LineOffset::Harmonic | LineOffset::Half => true,
     };
-    let comb: Vec<CombLine> = fault_comb(search.kind)
+    let comb: Vec<CombLine> = comb.iter().copied().filter(resolvable).collect();
+    if comb.is_empty() {
+        return None;
+    }
+    // The fastest line moves `top` times as fast as the fundamental: the grid is fine
+    // enough for it (half a line window), and it sets the number of independent combs.
+    let top = comb
         .iter()
-        .copied()
-        .filter(resolvable)
-        .collect();
-    let top = comb.iter().map(|l| l.harmonic).max().unwrap_or(1) as f64;
-    // The grid: half a line window at the fundamental, fine enough for the top harmonic.
+        .map(|l| line_rate(l, search))
+        .fold(0.0, f64::max)
+        .max(1e-9);
     let step = 0.5 * (LINE_TOLERANCE * lo).max(res / top);
     let count = ((hi - lo) / step).ceil() as usize + 1;
-    // The top harmonic's line moves `top` times as fast as the fundamental: that many more
-    // independent combs.
     let independent = ((hi - lo) * top / res).max(1.0);
     let score_at = |f: f64| -> (f64, Vec<LineEvidence>) {
         let fr = search.shaft_ratio * f;
@@ -531,12 +598,12 @@ pub fn score_fault(
         }
     }
     let (s, lines) = score_at(best_f);
-    FaultEvidence {
+    Some(FaultEvidence {
         kind: search.kind,
         score: s - independent.log2(),
         fundamental_hz: best_f,
         lines,
-    }
+    })
 }
 
 /// Highest order of the shaft sidebands a fault explains: an inner-race fault turns with the
@@ -553,7 +620,7 @@ pub fn explained_shaft_orders(kind: FaultKind) -> i32 {
 /// The frequency intervals (Hz) a fault's lines occupy at `fundamental_hz`: harmonics 1–5
 /// with their shaft sidebands up to [`explained_shaft_orders`] (an inner-race fault also
 /// explains the shaft harmonics themselves, its load-zone modulation), the ball's ± FTF and
-/// ± 2 FTF sidebands and BSF: what a stronger fault explains and a weaker one may not use.
+/// ± 2 FTF sidebands, BSF and the cage harmonics 1–5: what a stronger fault explains and a weaker one may not use.
 /// The fault frequency fixes the harmonics, but the shaft frequency behind a sideband is
 /// known only within the rolling elements' `slip` (the fault frequency is
 /// f_r × order × (1 ± slip)), so an m-th sideband's interval is widened by m × slip × f_r.
@@ -588,6 +655,9 @@ pub fn explained_intervals(
     }
     if search.kind == FaultKind::Ball {
         centres.push((0.5 * fundamental_hz, 0.0));
+        for h in 1..=5 {
+            centres.push((h as f64 * ftf, h as f64 * slip * ftf));
+        }
     }
     centres
         .into_iter()
