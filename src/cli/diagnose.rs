@@ -181,7 +181,9 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     if let Some(dead) = BearingDiagnosis::no_signal(&samples) {
         return report_no_signal(&args, &source, &samples, fs, dead.mean);
     }
-    let pipeline = BearingDiagnosis::new(kinematics, speed);
+    let mut pipeline = BearingDiagnosis::new(kinematics, speed);
+    // The kurtogram is reported (its most impulsive band), not used by the decision.
+    pipeline.kurtogram = true;
     let report = pipeline.run(&samples, fs)?;
     if let Some(path) = &args.plot {
         if let Some(fp) = &report.feature_plot {
@@ -275,8 +277,8 @@ fn fused_json(
                 (x.reported).then_some(ff.fundamental_hz / order)
             }),
         },
-        "kurtogram_band": {"center_hz": r.band.center_hz, "bandwidth_hz": r.band.bandwidth_hz,
-            "level": r.band.level, "kurtosis": r.band.kurtosis},
+        "kurtogram_band": r.band.map(|b| json!({"center_hz": b.center_hz,
+            "bandwidth_hz": b.bandwidth_hz, "level": b.level, "kurtosis": b.kurtosis})),
         "methods": r.methods,
         "feature_plot_skipped": r.feature_plot_skipped,
         "fault_frequencies_hz": {"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
@@ -314,14 +316,19 @@ fn print_fused(
         f.ball_fault_hz,
         f.ftf_hz
     );
+    let kurtogram = r.band.map_or_else(String::new, |b| {
+        format!(
+            "; most impulsive (kurtogram) {:.0}-{:.0} Hz, level {:.1}, kurtosis {:.1}",
+            b.center_hz - b.bandwidth_hz / 2.0,
+            b.center_hz + b.bandwidth_hz / 2.0,
+            b.level,
+            b.kurtosis
+        )
+    });
     println!(
-        "bands:    {} searched ({:.1} bits look-elsewhere cost); most impulsive (kurtogram) {:.0}-{:.0} Hz, level {:.1}, kurtosis {:.1}",
+        "bands:    {} searched ({:.1} bits look-elsewhere cost){kurtogram}",
         r.bands.bands.len(),
         r.bands.cost_bits,
-        r.band.center_hz - r.band.bandwidth_hz / 2.0,
-        r.band.center_hz + r.band.bandwidth_hz / 2.0,
-        r.band.level,
-        r.band.kurtosis
     );
     println!();
     println!(

@@ -106,6 +106,27 @@ pub fn search_bands(
     searches: &[CombSearch],
     max_hz: f64,
 ) -> Result<BandSearch, FeatureError> {
+    search_bands_with(
+        &mut rustfft::FftPlanner::new(),
+        spectrum,
+        bands,
+        searches,
+        max_hz,
+    )
+}
+
+/// [`search_bands`] with a caller's FFT planner.
+///
+/// # Errors
+///
+/// As [`search_bands`].
+pub fn search_bands_with(
+    planner: &mut rustfft::FftPlanner<f64>,
+    spectrum: &SignalSpectrum,
+    bands: &[DemodulationBand],
+    searches: &[CombSearch],
+    max_hz: f64,
+) -> Result<BandSearch, FeatureError> {
     if bands.is_empty() {
         return Err(FeatureError::InvalidBand {
             low_hz: f64::NAN,
@@ -114,7 +135,7 @@ pub fn search_bands(
     }
     let spectra = bands
         .iter()
-        .map(|b| spectrum.squared_envelope((b.low_hz, b.high_hz), max_hz))
+        .map(|b| spectrum.squared_envelope_with(planner, (b.low_hz, b.high_hz), max_hz))
         .collect::<Result<Vec<_>, _>>()?;
     let cost = (bands.len() as f64).log2();
     let best = searches

@@ -218,13 +218,43 @@ pub struct SignalSpectrum {
 impl SignalSpectrum {
     /// The FFT of `signal` (length N, sampled at `fs`). The caller checks the signal.
     pub fn new(signal: &[f64], fs: f64) -> Self {
+        Self::new_with(&mut rustfft::FftPlanner::new(), signal, fs)
+    }
+
+    /// [`SignalSpectrum::new`] with a caller's FFT planner.
+    pub fn new_with(planner: &mut rustfft::FftPlanner<f64>, signal: &[f64], fs: f64) -> Self {
         let n = signal.len();
         let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
-        rustfft::FftPlanner::new()
-            .plan_fft_forward(n)
-            .process(&mut buf);
+        planner.plan_fft_forward(n).process(&mut buf);
         buf.truncate(n / 2 + 1);
         Self { bins: buf, n, fs }
+    }
+
+    /// The spectrum of the cepstrum-prewhitened signal X(f)/|X(f)| (bins below 1e-12 of the
+    /// largest magnitude set to zero) and that signal itself, equal to
+    /// [`crate::preprocess::whiten`]`(signal)`: one forward and one inverse FFT.
+    pub fn whitened_with(
+        planner: &mut rustfft::FftPlanner<f64>,
+        signal: &[f64],
+        fs: f64,
+    ) -> (Self, Vec<f64>) {
+        let n = signal.len();
+        let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+        planner.plan_fft_forward(n).process(&mut buf);
+        let peak = buf.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        let floor = 1e-12 * peak;
+        for c in buf.iter_mut() {
+            let m = c.norm();
+            *c = if m > floor {
+                *c / m
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
+        }
+        let bins = buf[..n / 2 + 1].to_vec();
+        planner.plan_fft_inverse(n).process(&mut buf);
+        let white = buf.iter().map(|c| c.re / n as f64).collect();
+        (Self { bins, n, fs }, white)
     }
 
     /// The record's length N.
@@ -247,6 +277,21 @@ impl SignalSpectrum {
         band_hz: (f64, f64),
         max_hz: f64,
     ) -> Result<EnvelopeSpectrum, FeatureError> {
+        self.squared_envelope_with(&mut rustfft::FftPlanner::new(), band_hz, max_hz)
+    }
+
+    /// [`SignalSpectrum::squared_envelope`] with a caller's FFT planner, which keeps the
+    /// plans (and their twiddle factors) of earlier bands of the same sizes.
+    ///
+    /// # Errors
+    ///
+    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2.
+    pub fn squared_envelope_with(
+        &self,
+        planner: &mut rustfft::FftPlanner<f64>,
+        band_hz: (f64, f64),
+        max_hz: f64,
+    ) -> Result<EnvelopeSpectrum, FeatureError> {
         let (n, fs) = (self.n, self.fs);
         let nyquist = fs / 2.0;
         let (lo, hi) = band_hz;
@@ -266,7 +311,6 @@ impl SignalSpectrum {
         // The complex envelope at a rate of m/N · f_s, m ≥ 2 × the band's bins: |a|² is then
         // free of aliasing.
         let m = (2 * count).max(16).next_power_of_two();
-        let mut planner = rustfft::FftPlanner::new();
         let mut base = vec![Complex64::new(0.0, 0.0); m];
         for (j, k) in (first..=last).enumerate() {
             let f = k as f64 * resolution;
@@ -307,12 +351,12 @@ impl SignalSpectrum {
 }
 
 /// The median of `v[k − w ..= k + w]` (clipped to the data, the bins below `first` left
-/// out) for k < `count`.
+/// out) for k < `count`. The floor varies over the window's width, not from bin to bin: the
+/// median is taken every max(1, w/5) bins and interpolated linearly between.
 pub(crate) fn running_median(v: &[f64], w: usize, count: usize, first: usize) -> Vec<f64> {
     let first = first.max(1).min(v.len().saturating_sub(1));
-    let mut out = Vec::with_capacity(count);
     let mut buf = Vec::with_capacity(2 * w + 1);
-    for k in 0..count {
+    let mut median_at = |k: usize| -> f64 {
         let a = k.saturating_sub(w).max(first);
         let b = (k.max(first) + w).min(v.len() - 1);
         buf.clear();
@@ -323,7 +367,28 @@ pub(crate) fn running_median(v: &[f64], w: usize, count: usize, first: usize) ->
         }
         let mid = buf.len() / 2;
         let (_, m, _) = buf.select_nth_unstable_by(mid, f64::total_cmp);
-        out.push(*m);
+        *m
+    };
+    let stride = (w / 5).max(1);
+    let mut out = Vec::with_capacity(count);
+    let mut k0 = 0usize;
+    let mut m0 = median_at(0);
+    while out.len() < count {
+        let k1 = (k0 + stride).min(count.saturating_sub(1).max(k0 + 1));
+        let m1 = median_at(k1.min(v.len() - 1));
+        for k in k0..k1.min(count) {
+            let t = (k - k0) as f64 / (k1 - k0) as f64;
+            out.push(m0 + t * (m1 - m0));
+        }
+        if k1 >= count {
+            break;
+        }
+        k0 = k1;
+        m0 = m1;
+    }
+    out.truncate(count);
+    while out.len() < count {
+        out.push(m0);
     }
     out
 }

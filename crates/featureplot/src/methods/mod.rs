@@ -10,10 +10,10 @@ pub mod envelope;
 pub mod kurtogram;
 pub mod speed;
 
-pub use bands::{search_bands, tree_bands, BandSearch, DemodulationBand};
+pub use bands::{search_bands, search_bands_with, tree_bands, BandSearch, DemodulationBand};
 pub use envelope::{
     fault_comb, fisher_bits, score_fault, squared_envelope, CombLine, CombSearch, EnvelopeSpectrum,
     FaultEvidence, LineEvidence, LineMeasurement, LineOffset, SignalSpectrum,
 };
 pub use kurtogram::{kurtogram, spectral_kurtosis_stft, Kurtogram, KurtogramBand, KurtogramLevel};
-pub use speed::{refine_shaft_speed, SpeedEstimate};
+pub use speed::{refine_shaft_speed, refine_shaft_speed_with, SpeedEstimate};

@@ -49,6 +49,21 @@ pub fn refine_shaft_speed(
     low_hz: f64,
     high_hz: f64,
 ) -> Result<SpeedEstimate, FeatureError> {
+    refine_shaft_speed_with(&mut rustfft::FftPlanner::new(), signal, fs, low_hz, high_hz)
+}
+
+/// [`refine_shaft_speed`] with a caller's FFT planner.
+///
+/// # Errors
+///
+/// As [`refine_shaft_speed`].
+pub fn refine_shaft_speed_with(
+    planner: &mut rustfft::FftPlanner<f64>,
+    signal: &[f64],
+    fs: f64,
+    low_hz: f64,
+    high_hz: f64,
+) -> Result<SpeedEstimate, FeatureError> {
     FeatureError::check_signal(signal, fs, 64)?;
     let n = signal.len();
     if !(low_hz > 0.0 && high_hz >= low_hz && high_hz < fs / 2.0) {
@@ -63,7 +78,6 @@ pub fn refine_shaft_speed(
             Complex64::new((v - mean) * w, 0.0)
         })
         .collect();
-    let mut planner = rustfft::FftPlanner::new();
     planner.plan_fft_forward(n).process(&mut buf);
     let resolution = fs / n as f64;
     let harmonics = SPEED_HARMONICS

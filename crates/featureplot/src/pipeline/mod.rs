@@ -42,13 +42,12 @@ use crate::analysis::{AnalysisResult, BearingAnalysis};
 use crate::diagnosis::{FaultKind, Verdict};
 use crate::error::FeatureError;
 use crate::kinematics::{BearingKinematics, FaultFrequencies};
-use crate::methods::bands::{search_bands, tree_bands, BandSearch, MAX_BAND_LEVEL};
+use crate::methods::bands::{search_bands_with, tree_bands, BandSearch, MAX_BAND_LEVEL};
 use crate::methods::envelope::{
     explained_intervals, score_fault, CombSearch, EnvelopeSpectrum, FaultEvidence, SignalSpectrum,
 };
 use crate::methods::kurtogram::{kurtogram, max_level, Kurtogram, KurtogramBand};
-use crate::methods::speed::{refine_shaft_speed, SpeedEstimate};
-use crate::preprocess::whiten;
+use crate::methods::speed::{refine_shaft_speed_with, SpeedEstimate};
 
 pub use decision::{decide, Decision, FaultDecision, Thresholds, CALIBRATED};
 pub use evidence::{Method, MethodEvidence, MethodFault};
@@ -152,6 +151,9 @@ pub struct BearingDiagnosis {
     pub thresholds: Thresholds,
     /// Whether the feature plot is one of the methods.
     pub feature_plot: bool,
+    /// Whether to compute the kurtogram of the whitened signal for the report (it does not
+    /// enter the decision; off by default).
+    pub kurtogram: bool,
 }
 
 /// Everything the pipeline found.
@@ -163,11 +165,12 @@ pub struct DiagnosisReport {
     pub shaft_hz: f64,
     /// Fault frequencies at that speed.
     pub fault_frequencies: FaultFrequencies,
-    /// The kurtogram of the prewhitened signal (reported: the bands are chosen by the fault
-    /// evidence, [`crate::methods::bands`]).
-    pub kurtogram: Kurtogram,
+    /// The kurtogram of the prewhitened signal, when [`BearingDiagnosis::kurtogram`] asks
+    /// for it (reported only: the bands are chosen by the fault evidence,
+    /// [`crate::methods::bands`]).
+    pub kurtogram: Option<Kurtogram>,
     /// Its most impulsive band.
-    pub band: KurtogramBand,
+    pub band: Option<KurtogramBand>,
     /// The squared envelope spectrum of the strongest fault's best band (the figure's main
     /// panel).
     pub envelope: EnvelopeSpectrum,
@@ -195,7 +198,8 @@ pub struct NoSignal {
 }
 
 impl BearingDiagnosis {
-    /// The pipeline with the calibrated thresholds, [`SLIP`] and the feature plot on.
+    /// The pipeline with the calibrated thresholds, [`SLIP`], the feature plot on and the
+    /// kurtogram off.
     pub fn new(kinematics: BearingKinematics, speed: ShaftSpeed) -> Self {
         Self {
             kinematics,
@@ -203,6 +207,7 @@ impl BearingDiagnosis {
             slip: SLIP,
             thresholds: CALIBRATED,
             feature_plot: true,
+            kurtogram: false,
         }
     }
 
@@ -272,7 +277,8 @@ impl BearingDiagnosis {
         let nyquist = fs / 2.0;
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
-        let speed = refine_shaft_speed(signal, fs, lo, hi.min(0.999 * nyquist))?;
+        let mut planner = rustfft::FftPlanner::new();
+        let speed = refine_shaft_speed_with(&mut planner, signal, fs, lo, hi.min(0.999 * nyquist))?;
         // The shaft-harmonic estimate is reported only (see the module documentation).
         let shaft = self.speed.center_hz();
         let shaft_range = (lo, hi);
@@ -290,27 +296,33 @@ impl BearingDiagnosis {
             });
         }
         let max_hz = (3.0 * f_max + shaft_range.1) * 1.05;
-        // 3. Prewhitening.
-        let white = whiten(signal);
-        // 4. Methods: the whole band, every band of the tree, the kurtogram (reported).
-        let spectrum = SignalSpectrum::new(&white, fs);
-        let whole = spectrum.squared_envelope((0.0, nyquist), max_hz)?;
+        // 3. Prewhitening: one FFT gives the whitened spectrum the bands are cut from, one
+        // inverse FFT the whitened signal of the feature plot (and the kurtogram).
+        let (spectrum, white) = SignalSpectrum::whitened_with(&mut planner, signal, fs);
+        // 4. Methods: the whole band, every band of the tree, the kurtogram (when asked).
+        let whole = spectrum.squared_envelope_with(&mut planner, (0.0, nyquist), max_hz)?;
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
-        let bands = search_bands(
+        let bands = search_bands_with(
+            &mut planner,
             &spectrum,
             &tree_bands(fs, min_band, MAX_BAND_LEVEL),
             &searches,
             max_hz,
         )?;
-        let depth =
-            ((nyquist / min_band).log2().floor().max(1.0) as usize).min(max_level(signal.len()));
-        let kgram = kurtogram(&white, fs, depth)?;
-        let band = kgram.best(min_band).unwrap_or(KurtogramBand {
-            level: 0.0,
-            center_hz: nyquist / 2.0,
-            bandwidth_hz: nyquist,
-            kurtosis: 0.0,
-        });
+        let kgram = if self.kurtogram {
+            let depth = ((nyquist / min_band).log2().floor().max(1.0) as usize)
+                .min(max_level(signal.len()));
+            let k = kurtogram(&white, fs, depth)?;
+            let band = k.best(min_band).unwrap_or(KurtogramBand {
+                level: 0.0,
+                center_hz: nyquist / 2.0,
+                bandwidth_hz: nyquist,
+                kurtosis: 0.0,
+            });
+            Some((k, band))
+        } else {
+            None
+        };
         let mut methods = vec![
             self.envelope_evidence(Method::EnvelopeWhitened, &whole, &searches),
             MethodEvidence {
@@ -327,8 +339,13 @@ impl BearingDiagnosis {
             },
         ];
         let (plot, skipped) = if self.feature_plot {
-            match BearingAnalysis::new(self.kinematics, shaft).and_then(|a| a.run(signal, fs, None))
-            {
+            // The feature plot of the whitened signal (its own whitening switched off: the
+            // same result without a second pair of FFTs).
+            let analysis = BearingAnalysis::new(self.kinematics, shaft).map(|mut a| {
+                a.preprocessing.whiten = false;
+                a
+            });
+            match analysis.and_then(|a| a.run(&white, fs, None)) {
                 Ok(r) => (Some(r), None),
                 Err(e) => (None, Some(e.to_string())),
             }
@@ -393,8 +410,8 @@ impl BearingDiagnosis {
             speed,
             shaft_hz: shaft,
             fault_frequencies: freqs,
-            kurtogram: kgram,
-            band,
+            kurtogram: kgram.as_ref().map(|k| k.0.clone()),
+            band: kgram.map(|k| k.1),
             envelope: shown,
             envelope_whitened: whole,
             bands,
