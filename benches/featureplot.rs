@@ -1,5 +1,7 @@
 //! Feature-plot costs. Peer: `python3 benches/peers/featureplot_numpy.py` (the
 //! straightforward NumPy reshape-and-mean per n) on the same signal length.
+//! The fused diagnosis (`diagnose`'s pipeline) on 10 s of noise at 12 and 48 kHz, one
+//! thread; peer: `python3 benches/peers/diagnose_peer.py --bench` (its envelope methods).
 //! Run: `cargo bench --bench featureplot`.
 
 use std::hint::black_box;
@@ -68,5 +70,39 @@ fn bench_featureplot(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_featureplot);
+/// Gaussian-like noise from the same LCG (sum of four uniforms), `seconds` at `fs`.
+fn noise(fs: f64, seconds: f64) -> Vec<f64> {
+    let mut state: u64 = 7;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 * 2f64.powi(-53) - 0.5
+    };
+    (0..(fs * seconds) as usize)
+        .map(|_| uniform() + uniform() + uniform() + uniform())
+        .collect()
+}
+
+fn bench_pipeline(c: &mut Criterion) {
+    use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
+    use machdiag::featureplot::BearingKinematics;
+    let mut g = c.benchmark_group("diagnose_10s");
+    g.sample_size(10);
+    let pipeline = BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(29.95));
+    let mut with_kurtogram = pipeline.clone();
+    with_kurtogram.kurtogram = true;
+    for fs in [12_000.0, 48_000.0] {
+        let x = noise(fs, 10.0);
+        g.bench_function(format!("fused_{}k", fs / 1e3), |b| {
+            b.iter(|| black_box(pipeline.run(&x, fs).unwrap()))
+        });
+        g.bench_function(format!("fused_with_kurtogram_{}k", fs / 1e3), |b| {
+            b.iter(|| black_box(with_kurtogram.run(&x, fs).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_featureplot, bench_pipeline);
 criterion_main!(benches);

@@ -17,30 +17,114 @@
 //! say), the 0.014 in outer-race records (no BPFO signature in any of the methods here,
 //! which the benchmark study also reports for these files), and the fan-end channels
 //! without a baseline.
+//! * the fused diagnosis (`diagnose`'s default): every record its independent Python peer
+//!   names right.
+//!
+//! Without the data folder (a clone of the repository alone) the tests print a note and pass;
+//! with `MACHDIAG_CWRU_DIR` set they need it.
 //! The full table is in docs/REPRODUCTION.md (`cargo run --release --example cwru_evaluation`).
 
+use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{Baseline, BearingAnalysis, BearingKinematics, Verdict};
 use machdiag::input::{cwru_dir, cwru_manifest, cwru_samples, CwruRecord};
 
+/// The subset's records; empty (with a note on stderr) when the folder is absent and
+/// `MACHDIAG_CWRU_DIR` is not set: a clone of the repository alone has no data and its tests
+/// pass. With `MACHDIAG_CWRU_DIR` set, a missing folder fails the tests.
 fn records() -> Vec<CwruRecord> {
     let dir = cwru_dir();
-    cwru_manifest(&dir).unwrap_or_else(|e| {
-        panic!(
-            "the CWRU data folder {} is missing or unreadable ({e}); it ships in ../shared/data/cwru \
-             beside the workspace, or set MACHDIAG_CWRU_DIR",
+    match cwru_manifest(&dir) {
+        Ok(r) => r,
+        Err(e) if std::env::var_os("MACHDIAG_CWRU_DIR").is_none() => {
+            eprintln!(
+                "skipped: the CWRU data folder {} is absent ({e}); set MACHDIAG_CWRU_DIR to run \
+                 these tests",
+                dir.display()
+            );
+            Vec::new()
+        }
+        Err(e) => panic!(
+            "MACHDIAG_CWRU_DIR names {}, which is missing or unreadable: {e}",
             dir.display()
+        ),
+    }
+}
+
+/// The record decimated to 12 kHz when it is the 48 kHz baseline.
+fn samples(record: &CwruRecord) -> (Vec<f64>, f64) {
+    let x = cwru_samples(&cwru_dir(), record).unwrap();
+    if record.sampling_hz == 48_000.0 {
+        (decimate(&x, 4).unwrap(), 12_000.0)
+    } else {
+        (x, record.sampling_hz)
+    }
+}
+
+/// The records the independent peer (`python3 benches/peers/diagnose_peer.py --cwru DIR`,
+/// NumPy 2.4.6 / SciPy 1.17.1, its envelope methods written from the documentation) names
+/// right: 26 of 38. It misses the 0.007 in ball records (two show a clear BPFO comb), the
+/// 0.021 in ball records, and the 0.014 in outer-race records.
+const PEER_RIGHT: [&str; 26] = [
+    "cwru_de12k_b014_0hp_185",
+    "cwru_de12k_b014_0hp_185_fe",
+    "cwru_de12k_b014_1hp_186",
+    "cwru_de12k_b014_1hp_186_fe",
+    "cwru_de12k_ir007_0hp_105",
+    "cwru_de12k_ir007_0hp_105_fe",
+    "cwru_de12k_ir007_1hp_106",
+    "cwru_de12k_ir007_1hp_106_fe",
+    "cwru_de12k_ir014_0hp_169",
+    "cwru_de12k_ir014_0hp_169_fe",
+    "cwru_de12k_ir014_1hp_170",
+    "cwru_de12k_ir014_1hp_170_fe",
+    "cwru_de12k_ir021_0hp_209",
+    "cwru_de12k_ir021_0hp_209_fe",
+    "cwru_de12k_ir021_1hp_210",
+    "cwru_de12k_ir021_1hp_210_fe",
+    "cwru_de12k_or007at6_0hp_130",
+    "cwru_de12k_or007at6_0hp_130_fe",
+    "cwru_de12k_or007at6_1hp_131",
+    "cwru_de12k_or007at6_1hp_131_fe",
+    "cwru_de12k_or021at6_0hp_234",
+    "cwru_de12k_or021at6_0hp_234_fe",
+    "cwru_de12k_or021at6_1hp_235",
+    "cwru_de12k_or021at6_1hp_235_fe",
+    "cwru_normal48k_0hp_097",
+    "cwru_normal48k_0hp_097_fe",
+];
+
+#[test]
+fn fused_diagnosis_is_right_where_the_peer_is() {
+    let all = records();
+    if all.is_empty() {
+        return;
+    }
+    for name in PEER_RIGHT {
+        let r = all
+            .iter()
+            .find(|r| r.name == name)
+            .unwrap_or_else(|| panic!("{name} is not in the manifest"));
+        let (x, fs) = samples(r);
+        let want = match r.fault.as_str() {
+            "normal" => Verdict::Healthy,
+            "inner" => Verdict::InnerRace,
+            "outer" => Verdict::OuterRace,
+            "ball" => Verdict::Ball,
+            other => panic!("unknown label {other}"),
+        };
+        let got = BearingDiagnosis::new(
+            BearingKinematics::skf_6205(),
+            ShaftSpeed::nominal(r.rpm / 60.0),
         )
-    })
+        .run(&x, fs)
+        .unwrap();
+        assert_eq!(got.verdict(), want, "{name}: {:?}", got.decision);
+    }
 }
 
 fn verdict(record: &CwruRecord) -> Verdict {
-    let mut x = cwru_samples(&cwru_dir(), record).unwrap();
-    let mut fs = record.sampling_hz;
-    if fs == 48_000.0 {
-        x = decimate(&x, 4).unwrap();
-        fs = 12_000.0;
-    }
+    let (x, fs) = samples(record);
     BearingAnalysis::new(BearingKinematics::skf_6205(), record.rpm / 60.0)
         .unwrap()
         .run(&x, fs, None)
@@ -51,6 +135,9 @@ fn verdict(record: &CwruRecord) -> Verdict {
 
 #[test]
 fn healthy_baseline_shows_no_fault() {
+    if records().is_empty() {
+        return;
+    }
     let normal: Vec<CwruRecord> = records()
         .into_iter()
         .filter(|r| r.fault == "normal")
@@ -64,6 +151,9 @@ fn healthy_baseline_shows_no_fault() {
 
 #[test]
 fn drive_end_inner_race_faults_are_detected() {
+    if records().is_empty() {
+        return;
+    }
     let ir: Vec<CwruRecord> = records()
         .into_iter()
         .filter(|r| r.fault == "inner" && !r.fan_end)
@@ -76,6 +166,9 @@ fn drive_end_inner_race_faults_are_detected() {
 
 #[test]
 fn drive_end_outer_race_faults_of_7_and_21_mils_are_detected() {
+    if records().is_empty() {
+        return;
+    }
     let or: Vec<CwruRecord> = records()
         .into_iter()
         .filter(|r| {
@@ -95,6 +188,9 @@ fn drive_end_outer_race_faults_of_7_and_21_mils_are_detected() {
 /// of these records too.
 #[test]
 fn residual_against_the_healthy_baseline_detects_both_channels() {
+    if records().is_empty() {
+        return;
+    }
     let all = records();
     let dir = cwru_dir();
     let baseline = |fan_end: bool| {

@@ -310,7 +310,7 @@ impl SignalSpectrum {
         let count = (last + 1).saturating_sub(first);
         // The complex envelope at a rate of m/N · f_s, m ≥ 2 × the band's bins: |a|² is then
         // free of aliasing.
-        let m = (2 * count).max(16).next_power_of_two();
+        let m = fast_length((2 * count).max(16));
         let mut base = vec![Complex64::new(0.0, 0.0); m];
         for (j, k) in (first..=last).enumerate() {
             let f = k as f64 * resolution;
@@ -348,6 +348,26 @@ impl SignalSpectrum {
             floor,
         })
     }
+}
+
+/// The smallest length ≥ `n` of the form 2^a·3^b·5^c (fast FFT sizes; at most 25 % above
+/// `n` where the next power of two can be 100 % above).
+pub(crate) fn fast_length(n: usize) -> usize {
+    let mut best = n.next_power_of_two();
+    let mut p5 = 1usize;
+    while p5 < best {
+        let mut p35 = p5;
+        while p35 < best {
+            let mut m = p35;
+            while m < n {
+                m *= 2;
+            }
+            best = best.min(m);
+            p35 *= 3;
+        }
+        p5 *= 5;
+    }
+    best
 }
 
 /// The median of `v[k − w ..= k + w]` (clipped to the data, the bins below `first` left
@@ -737,6 +757,24 @@ pub fn explained_intervals(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_lengths() {
+        assert_eq!(fast_length(16), 16);
+        assert_eq!(fast_length(17), 18);
+        assert_eq!(fast_length(480_000), 480_000);
+        assert_eq!(fast_length(160_001), 162_000);
+        for n in 1..2_000 {
+            let m = fast_length(n);
+            let mut r = m;
+            for p in [2, 3, 5] {
+                while r % p == 0 {
+                    r /= p;
+                }
+            }
+            assert!(m >= n && r == 1, "{n} -> {m}");
+        }
+    }
 
     #[test]
     fn fisher_bits_match_scipy() {

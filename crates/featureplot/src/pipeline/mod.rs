@@ -258,6 +258,30 @@ impl BearingDiagnosis {
     /// named "signal" for a constant signal (check with [`BearingDiagnosis::no_signal`]
     /// first to report it as such).
     pub fn run(&self, signal: &[f64], fs: f64) -> Result<DiagnosisReport, FeatureError> {
+        // FFT plans (their twiddle factors cost as much as a transform) are kept per thread
+        // for the next record of the same length; a nested call (rayon may run another
+        // diagnosis on this thread while the feature plot waits) gets a planner of its own.
+        thread_local! {
+            static PLANNER: std::cell::RefCell<rustfft::FftPlanner<f64>> =
+                std::cell::RefCell::new(rustfft::FftPlanner::new());
+        }
+        PLANNER.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut planner) => self.run_with(&mut planner, signal, fs),
+            Err(_) => self.run_with(&mut rustfft::FftPlanner::new(), signal, fs),
+        })
+    }
+
+    /// [`BearingDiagnosis::run`] with a caller's FFT planner.
+    ///
+    /// # Errors
+    ///
+    /// As [`BearingDiagnosis::run`].
+    pub fn run_with(
+        &self,
+        planner: &mut rustfft::FftPlanner<f64>,
+        signal: &[f64],
+        fs: f64,
+    ) -> Result<DiagnosisReport, FeatureError> {
         FeatureError::check_signal(signal, fs, 256)?;
         self.speed.check()?;
         if !(0.0..0.5).contains(&self.slip) {
@@ -277,8 +301,7 @@ impl BearingDiagnosis {
         let nyquist = fs / 2.0;
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
-        let mut planner = rustfft::FftPlanner::new();
-        let speed = refine_shaft_speed_with(&mut planner, signal, fs, lo, hi.min(0.999 * nyquist))?;
+        let speed = refine_shaft_speed_with(planner, signal, fs, lo, hi.min(0.999 * nyquist))?;
         // The shaft-harmonic estimate is reported only (see the module documentation).
         let shaft = self.speed.center_hz();
         let shaft_range = (lo, hi);
@@ -298,12 +321,12 @@ impl BearingDiagnosis {
         let max_hz = (3.0 * f_max + shaft_range.1) * 1.05;
         // 3. Prewhitening: one FFT gives the whitened spectrum the bands are cut from, one
         // inverse FFT the whitened signal of the feature plot (and the kurtogram).
-        let (spectrum, white) = SignalSpectrum::whitened_with(&mut planner, signal, fs);
+        let (spectrum, white) = SignalSpectrum::whitened_with(planner, signal, fs);
         // 4. Methods: the whole band, every band of the tree, the kurtogram (when asked).
-        let whole = spectrum.squared_envelope_with(&mut planner, (0.0, nyquist), max_hz)?;
+        let whole = spectrum.squared_envelope_with(planner, (0.0, nyquist), max_hz)?;
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
         let bands = search_bands_with(
-            &mut planner,
+            planner,
             &spectrum,
             &tree_bands(fs, min_band, MAX_BAND_LEVEL),
             &searches,

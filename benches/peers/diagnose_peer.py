@@ -1,0 +1,298 @@
+"""Independent NumPy/SciPy peer of machdiag's fused bearing diagnosis (its envelope methods),
+written from the method's description in crates/featureplot/src/methods/{envelope,bands}.rs
+and pipeline/decision.rs, not from the Rust code:
+
+  cepstrum prewhitening X/|X|; squared envelope spectra (SES) of the whole band and of every
+  band of the 1/3-binary tree (levels 0..4, at least 4.5 x the highest fault frequency wide);
+  each line's power against the median within +-25 resolutions, p = e^-z (1 + L sqrt(pi z/3))
+  for a window L resolutions wide (Rice); the comb's lines combined by Fisher's method
+  (scipy.special.gammaincc); -log2 p less log2(independent fundamentals) less log2(bands);
+  threshold 20 bits; the primary fault the one keeping its support without the other
+  detected faults' lines; a second fault reported with own margin >= 1 and >= 1/4 of the first.
+
+The feature plot (the Rust pipeline's third voice) is not part of the peer.
+
+Run:
+  python3 benches/peers/diagnose_peer.py --cwru DIR     # verdict per record of the subset
+  python3 benches/peers/diagnose_peer.py --bench        # timing on 10 s of noise at 12 and 48 kHz
+"""
+import argparse
+import csv
+import os
+import sys
+import time
+
+import numpy as np
+from scipy.ndimage import maximum_filter1d, median_filter
+from scipy.special import gammaincc, gammaln
+
+SLIP = 0.02
+SPEED_UNCERTAINTY = 0.02
+MIN_BAND_FACTOR = 4.5
+MAX_LEVEL = 4
+FLOOR_HALF_WIDTH = 25
+LINE_TOL = 0.002
+THRESHOLD = 20.0
+DOMINANCE = 0.25
+LN2 = np.log(2.0)
+
+
+def geometry(balls, d, pitch, contact_deg=0.0):
+    r = d / pitch * np.cos(np.radians(contact_deg))
+    return dict(bpfi=balls / 2 * (1 + r), bpfo=balls / 2 * (1 - r),
+                ball=pitch / d * (1 - r * r), ftf=0.5 * (1 - r))
+
+
+SKF6205 = geometry(9, 0.3126, 1.537)
+SKF6203 = geometry(8, 0.2656, 1.122)
+
+
+def tree_bands(fs, min_width):
+    nyq = fs / 2
+    out = [(0.0, nyq)]
+    for level in range(1, MAX_LEVEL + 1):
+        for parts, lev in ((3 * 2 ** (level - 1), level - 1 + np.log2(3)), (2 ** level, level)):
+            if lev > MAX_LEVEL:
+                continue
+            w = nyq / parts
+            if w >= min_width:
+                out += [(i * w, (i + 1) * w) for i in range(parts)]
+    return out
+
+
+def raised_cosine_gain(f, lo, hi):
+    edge = 0.05 * (hi - lo)
+    g = np.zeros_like(f)
+    g[(f >= lo) & (f <= hi)] = 1.0
+    below = (f < lo) & (lo - f < edge)
+    above = (f > hi) & (f - hi < edge)
+    g[below] = 0.5 * (1 + np.cos(np.pi * (lo - f[below]) / edge))
+    g[above] = 0.5 * (1 + np.cos(np.pi * (f[above] - hi) / edge))
+    return g
+
+
+def ses(W, n, fs, lo, hi, max_hz):
+    """SES of the band [lo, hi] of the whitened spectrum W (rfft bins): baseband complex
+    envelope, |a|^2, FFT zero-padded to <= 0.25 Hz bins (at most 8x). Returns (step, E, res, pad)."""
+    res = fs / n
+    f = np.arange(len(W)) * res
+    g = 2.0 * raised_cosine_gain(f, lo, hi)
+    g[0] = 0.0
+    if n % 2 == 0:
+        g[-1] *= 0.5
+    idx = np.nonzero(g)[0]
+    m = 1 << int(np.ceil(np.log2(max(2 * len(idx), 16))))
+    base = np.zeros(m, complex)
+    base[: len(idx)] = W[idx] * g[idx] / n
+    a = np.fft.ifft(base) * m
+    e = np.abs(a) ** 2
+    e -= e.mean()
+    pad = 1
+    while pad < 8 and res / pad > 0.25:
+        pad *= 2
+    E = np.abs(np.fft.rfft(e, m * pad)) / m
+    step = res / pad
+    keep = int(np.ceil(min(max_hz, fs / 2) / step)) + 1
+    w = int(np.ceil(FLOOR_HALF_WIDTH * res / step))
+    reach = min(keep + w, len(E))
+    E = E[:reach]
+    floor = np.empty_like(E)
+    floor[pad:] = median_filter(E[pad:], size=2 * w + 1, mode="mirror")
+    floor[:pad] = floor[pad]
+    z = LN2 * (E / np.maximum(floor, 1e-300)) ** 2
+    return step, z[:keep], res
+
+
+def combs(kind):
+    if kind == "outer":
+        return [[(h, "h") for h in (1, 2, 3)]]
+    if kind == "inner":
+        return [[(h, o) for h in (1, 2, 3) for o in ("h", "-fr", "+fr")]]
+    return [[(h, o) for h in (1, 2, 3) for o in ("h", "-c", "+c")] + [(1, "half")],
+            [(h, "cage") for h in (1, 2, 3)]]
+
+
+def line_freq(h, o, f, sr, cr):
+    return {"h": h * f, "-fr": h * f - sr * f, "+fr": h * f + sr * f, "-c": h * f - cr * f,
+            "+c": h * f + cr * f, "half": 0.5 * f, "cage": h * cr * f}[o]
+
+
+def line_rate(h, o, sr, cr):
+    return abs({"h": h, "-fr": h - sr, "+fr": h + sr, "-c": h - cr, "+c": h + cr,
+                "half": 0.5, "cage": h * cr}[o])
+
+
+def fisher_bits(n, x):
+    x = np.asarray(x, float)
+    q = gammaincc(n, x)
+    with np.errstate(divide="ignore"):
+        bits = -np.log2(q)
+    # Far tail: ln Q(n, x) ~ -x + (n-1) ln x - ln (n-1)!
+    tail = (x - (n - 1) * np.log(np.maximum(x, 1e-300)) + gammaln(n)) / LN2
+    return np.where(np.isfinite(bits) & (q > 1e-280), bits, tail)
+
+
+def score(step, z, res, search, excluded=()):
+    kind, (lo, hi), sr, cr = search
+    best = None
+    cs = combs(kind)
+    for comb in cs:
+        comb = [l for l in comb if not (l[1] in ("-fr", "+fr") and sr * lo < 2 * res)
+                and not (l[1] in ("-c", "+c", "cage") and cr * lo < 2 * res)]
+        top = max(line_rate(h, o, sr, cr) for h, o in comb)
+        df = 0.5 * max(LINE_TOL * lo, res / top)
+        cand = np.minimum(lo + np.arange(int(np.ceil((hi - lo) / df)) + 1) * df, hi)
+        total = np.zeros_like(cand)
+        used = np.zeros_like(cand)
+        zmask = z.copy()
+        freqs = np.arange(len(z)) * step
+        for a, b in excluded:
+            zmask[(freqs >= a) & (freqs <= b)] = -np.inf
+        for h, o in comb:
+            fl = line_freq(h, o, cand, sr, cr)
+            hw = np.maximum(LINE_TOL * fl, res)
+            L = 2 * hw / res
+            # the window max, per candidate (windows differ slightly: use each one's own)
+            k0 = np.maximum(np.ceil((fl - hw) / step), 1).astype(int)
+            k1 = np.minimum(np.floor((fl + hw) / step), len(z) - 1).astype(int)
+            ok = (fl > 0) & (fl < (len(z) - 1) * step)
+            zz = np.full(len(cand), -np.inf)
+            for i in np.nonzero(ok)[0]:
+                if k1[i] >= k0[i]:
+                    zz[i] = zmask[k0[i]: k1[i] + 1].max()
+                else:
+                    zz[i] = zmask[int(round(fl[i] / step))]
+            valid = ok & np.isfinite(zz)
+            zpos = np.where(valid, np.maximum(zz, 0), 0.0)
+            bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)
+            total += np.where(valid, np.maximum(bits, 0) * LN2, 0.0)
+            used += valid
+        s = np.array([fisher_bits(int(u), t) if u > 0 else 0.0 for u, t in zip(used, total)])
+        j = int(np.argmax(s))
+        val = s[j] - np.log2(max((hi - lo) * top / res, 1.0))
+        if best is None or val > best[0]:
+            best = (val, cand[j])
+    return best[0] - np.log2(len(cs)), best[1]
+
+
+def explained(search, f, res):
+    kind, _, sr, cr = search
+    fr, ftf = sr * f, cr * f
+    orders = 4 if kind == "inner" else 2
+    out = []
+    for h in range(0 if kind == "inner" else 1, 6):
+        for m in range(-orders, orders + 1):
+            if h == 0 and m <= 0:
+                continue
+            out.append((h * f + m * fr, abs(m) * SLIP * fr))
+        if kind == "ball" and h > 0:
+            out += [(h * f + m * ftf, abs(m) * SLIP * ftf) for m in (-2, -1, 1, 2)]
+    if kind == "ball":
+        out.append((0.5 * f, 0.0))
+        out += [(h * ftf, h * SLIP * ftf) for h in range(1, 6)]
+    return [(c - max(LINE_TOL * c, res) - x, c + max(LINE_TOL * c, res) + x) for c, x in out if c > 0]
+
+
+def diagnose(x, fs, shaft_hz, g):
+    x = np.asarray(x, float)
+    n = len(x)
+    X = np.fft.rfft(x)
+    mag = np.abs(X)
+    W = np.where(mag > 1e-12 * mag.max(), X / np.maximum(mag, 1e-300), 0)
+    lo_s, hi_s = shaft_hz * (1 - SPEED_UNCERTAINTY), shaft_hz * (1 + SPEED_UNCERTAINTY)
+    searches = []
+    for kind, key in (("inner", "bpfi"), ("outer", "bpfo"), ("ball", "ball")):
+        order = g[key]
+        searches.append((kind, (order * lo_s * (1 - SLIP), order * hi_s * (1 + SLIP)),
+                         1 / order, g["ftf"] / order))
+    f_max = max(s[1][1] for s in searches)
+    max_hz = (3 * f_max + hi_s) * 1.05
+    bands = tree_bands(fs, min(MIN_BAND_FACTOR * f_max, fs / 2))
+    spectra = [ses(W, n, fs, lo, hi, max_hz) for lo, hi in bands]
+    cost = np.log2(len(bands))
+    margins = {}
+    for s in searches:
+        whole = score(*spectra[0], s)[0] / THRESHOLD
+        scored = [score(*sp, s) for sp in spectra]
+        b = int(np.argmax([v for v, _ in scored]))
+        margins[s[0]] = dict(margin=max(whole, (scored[b][0] - cost) / THRESHOLD), band=b,
+                             whole=whole, bands=(scored[b][0] - cost) / THRESHOLD)
+    order = sorted(margins, key=lambda k: -margins[k]["margin"])
+    if margins[order[0]]["margin"] < 1:
+        return "healthy", margins
+    by_kind = {s[0]: s for s in searches}
+
+    def own(weak, strong):
+        best = -np.inf
+        for which, sp_i, c in (("whole", 0, 0.0), ("bands", margins[weak]["band"], cost)):
+            sp = spectra[sp_i]
+            f_strong = score(*sp, by_kind[strong])[1]
+            ex = explained(by_kind[strong], f_strong, sp[2])
+            best = max(best, (score(*sp, by_kind[weak], ex)[0] - c) / THRESHOLD)
+        return best
+
+    detected = [k for k in order if margins[k]["margin"] >= 1]
+    primary = detected[0]
+    if len(detected) > 1:
+        for k in detected:
+            if min(own(k, o) for o in detected if o != k) >= 1:
+                primary = k
+                break
+    reported = [primary]
+    for k in detected:
+        if k == primary:
+            continue
+        o = min(own(k, r) for r in reported)
+        if o >= 1 and o >= DOMINANCE * margins[primary]["margin"]:
+            reported.append(k)
+    return ("multiple" if len(reported) > 1 else primary + ("_race" if primary != "ball" else "")), margins
+
+
+def decimate4(x):
+    from scipy.signal import decimate
+    return decimate(x, 4, ftype="fir")
+
+
+def cwru(folder):
+    rows = list(csv.DictReader(open(os.path.join(folder, "manifest.csv"))))
+    right = 0
+    for r in rows:
+        x = np.fromfile(os.path.join(folder, r["name"] + ".f32"), dtype="<f4").astype(float)
+        fs = float(r["sampling_hz"])
+        if fs == 48000:
+            x, fs = decimate4(x), 12000.0
+        verdict, m = diagnose(x, fs, float(r["rpm"]) / 60, SKF6205)
+        label = {"normal": "healthy", "inner": "inner_race", "outer": "outer_race", "ball": "ball"}[r["fault"]]
+        right += verdict == label
+        print(f"{r['name']:34s} {label:11s} {verdict:11s} " +
+              " ".join(f"{k}:{v['margin']:6.2f}" for k, v in m.items()), flush=True)
+    print(f"peer: {right}/{len(rows)} verdicts match the label")
+
+
+def bench(repeat):
+    for fs in (12_000.0, 48_000.0):
+        n = int(10 * fs)
+        state = 1
+        rng = np.random.default_rng(7)
+        x = rng.standard_normal(n)
+        best = np.inf
+        for _ in range(repeat):
+            t = time.perf_counter()
+            diagnose(x, fs, 29.95, SKF6205)
+            best = min(best, time.perf_counter() - t)
+        print(f"peer diagnose, 10 s at {fs:.0f} Hz: {best * 1e3:.1f} ms (best of {repeat})")
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser()
+    p.add_argument("--cwru")
+    p.add_argument("--bench", action="store_true")
+    p.add_argument("--repeat", type=int, default=3)
+    a = p.parse_args()
+    if a.cwru:
+        cwru(a.cwru)
+    if a.bench:
+        bench(a.repeat)
+    if not (a.cwru or a.bench):
+        p.print_help()
+        sys.exit(2)
