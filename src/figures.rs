@@ -5,7 +5,7 @@ use std::path::Path;
 
 use featureplot::{AnalysisResult, Feature, FeaturePlot};
 
-use crate::plot::{write_svg, BarPlot, LinePlot, Panel, PlotError, Series};
+use crate::plot::{write_svg, BarPlot, HeatMap, LinePlot, MarginPlot, Panel, PlotError, Series};
 
 /// Waveform panel of the first `seconds` of a signal (at most 20,000 points drawn).
 pub fn waveform_panel(title: &str, signal: &[f64], fs: f64, seconds: f64, unit: &str) -> LinePlot {
@@ -134,4 +134,154 @@ pub fn diagnosis_figure(
         Panel::Bars(bars),
     ];
     write_svg(path, &panels, 2, (640, 400))
+}
+
+/// Writes the engineer's figure of a fused diagnosis: the waveform window (labelled as such),
+/// the squared envelope spectrum of the verdict's band with markers at the lines found and
+/// the fault frequencies' search ranges shaded, the kurtogram as a heat map (when computed),
+/// the feature plot, and every method's margin per fault with the threshold (negative
+/// margins drawn below zero). `title` names the file and operating point; `unit` the signal's
+/// unit (e.g. "g", "m/s²").
+///
+/// # Errors
+///
+/// [`PlotError`] when the file cannot be written.
+pub fn fused_figure(
+    path: &Path,
+    title: &str,
+    signal: &[f64],
+    fs: f64,
+    report: &featureplot::pipeline::DiagnosisReport,
+    unit: &str,
+) -> Result<(), PlotError> {
+    use featureplot::methods::envelope::LineOffset;
+    use featureplot::FaultKind;
+    let d = &report.decision;
+    let duration = signal.len() as f64 / fs;
+    let shown = duration.min(0.1);
+    let mut panels = vec![Panel::Lines(waveform_panel(
+        &format!("{title}: waveform, first {shown:.3} s of {duration:.2} s shown"),
+        signal,
+        fs,
+        shown,
+        &format!("acceleration ({unit})"),
+    ))];
+    // The envelope spectrum of the strongest fault's best band.
+    let env = &report.envelope;
+    let freqs: Vec<f64> = (0..env.values.len()).map(|k| env.frequency_hz(k)).collect();
+    // In units of the median noise floor (the spectrum's own scale is tiny and depends on the
+    // band's width).
+    let scale = {
+        let mut f: Vec<f64> = env.floor.iter().copied().filter(|v| *v > 0.0).collect();
+        f.sort_by(f64::total_cmp);
+        f.get(f.len() / 2).copied().unwrap_or(1.0)
+    };
+    let strongest = d.faults.first();
+    let mut ses = LinePlot::new(
+        format!(
+            "squared envelope spectrum, whitened, band {:.0}-{:.0} Hz{}",
+            env.band_hz.0,
+            env.band_hz.1,
+            strongest.map_or(String::new(), |f| format!(" (best for {})", f.kind.name()))
+        ),
+        "envelope frequency (Hz)",
+        format!("|SES| / median floor (SES in {unit}²)"),
+    )
+    .with_series(Series::line(
+        "spectrum",
+        freqs.clone(),
+        env.values.iter().map(|v| v / scale).collect(),
+    ))
+    .with_series(Series::line(
+        "noise floor (local median)",
+        freqs,
+        env.floor.iter().map(|v| v / scale).collect(),
+    ));
+    let ff = &report.fault_frequencies;
+    for (kind, hz) in [
+        (FaultKind::InnerRace, ff.bpfi_hz),
+        (FaultKind::OuterRace, ff.bpfo_hz),
+        (FaultKind::Ball, ff.ball_fault_hz),
+    ] {
+        ses = ses.with_band(kind.name().replace('_', " "), hz * 0.96, hz * 1.04);
+    }
+    if let Some(f) = strongest {
+        let evidence = report
+            .methods
+            .iter()
+            .find(|m| m.method == featureplot::pipeline::Method::EnvelopeBands)
+            .and_then(|m| m.fault(f.kind));
+        if let Some(e) = evidence {
+            for l in &e.lines {
+                let Some(m) = l.line else { continue };
+                if m.bits < 1.0 {
+                    continue;
+                }
+                let name = match l.offset {
+                    LineOffset::Harmonic => format!("{}x", l.harmonic),
+                    LineOffset::MinusShaft => format!("{}x-fr", l.harmonic),
+                    LineOffset::PlusShaft => format!("{}x+fr", l.harmonic),
+                    LineOffset::MinusCage => format!("{}x-FTF", l.harmonic),
+                    LineOffset::PlusCage => format!("{}x+FTF", l.harmonic),
+                    LineOffset::Half => "BSF".to_string(),
+                    LineOffset::Cage => format!("{}FTF", l.harmonic),
+                };
+                ses = ses.with_marker(name, m.found_hz);
+            }
+        }
+    }
+    panels.push(Panel::Lines(ses));
+    if let Some(k) = &report.kurtogram {
+        let mut cells = Vec::new();
+        for (row, level) in k.levels.iter().enumerate() {
+            for (i, &v) in level.kurtosis.iter().enumerate() {
+                let lo = i as f64 * level.bandwidth_hz;
+                cells.push((lo, lo + level.bandwidth_hz, row as f64, row as f64 + 1.0, v));
+            }
+        }
+        let best = report.band.map_or(String::new(), |b| {
+            format!(
+                ", most impulsive {:.0}-{:.0} Hz (kurtosis {:.1})",
+                b.center_hz - b.bandwidth_hz / 2.0,
+                b.center_hz + b.bandwidth_hz / 2.0,
+                b.kurtosis
+            )
+        });
+        panels.push(Panel::Heat(HeatMap {
+            title: format!("kurtogram{best}"),
+            x_label: "frequency (Hz)".into(),
+            y_label: "level row (0, 1, 1.6, 2, ...)".into(),
+            cells,
+            y_down: true,
+        }));
+    }
+    if let Some(fp) = &report.feature_plot {
+        panels.push(Panel::Lines(frequency_feature_panel(
+            "frequency feature plot (whitened, shape factor)",
+            &fp.plot,
+            Feature::ShapeFactor,
+            fp,
+        )));
+    }
+    let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+    panels.push(Panel::Margins(MarginPlot {
+        title: format!("margins (score / threshold): verdict {}", d.verdict.name()),
+        y_label: "margin".into(),
+        categories: kinds.iter().map(|k| k.name().replace('_', " ")).collect(),
+        groups: report
+            .methods
+            .iter()
+            .map(|m| {
+                (
+                    m.method.name().replace('_', " "),
+                    kinds
+                        .iter()
+                        .map(|&k| m.fault(k).map_or(f64::NAN, |f| f.margin))
+                        .collect(),
+                )
+            })
+            .collect(),
+        threshold: Some(("threshold".into(), 1.0)),
+    }));
+    write_svg(path, &panels, 2, (720, 420))
 }

@@ -341,6 +341,164 @@ impl BarPlot {
     }
 }
 
+/// Grouped bars that may be negative, with a threshold line (e.g. detection margins).
+#[derive(Debug, Clone, Default)]
+pub struct MarginPlot {
+    /// Panel title.
+    pub title: String,
+    /// Ordinate label.
+    pub y_label: String,
+    /// Category names.
+    pub categories: Vec<String>,
+    /// `(group label, one value per category)`.
+    pub groups: Vec<(String, Vec<f64>)>,
+    /// The threshold drawn across the panel (dashed), with its label.
+    pub threshold: Option<(String, f64)>,
+}
+
+impl MarginPlot {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let n_cat = self.categories.len().max(1);
+        let n_grp = self.groups.len().max(1);
+        let values = self
+            .groups
+            .iter()
+            .flat_map(|(_, v)| v.iter().copied())
+            .chain(self.threshold.iter().map(|t| t.1))
+            .filter(|v| v.is_finite());
+        let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(a, b), v| (a.min(v), b.max(v)));
+        let (lo, hi) = fix_range(lo * 1.15, hi * 1.15);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..n_cat as f64, lo..hi)
+            .map_err(|e| e.to_string())?;
+        let categories = self.categories.clone();
+        chart
+            .configure_mesh()
+            .y_desc(&self.y_label)
+            .x_labels(n_cat * 2 + 1)
+            .x_label_formatter(&|x| {
+                let k = x.floor() as usize;
+                if (x - k as f64 - 0.5).abs() < 0.26 && k < categories.len() {
+                    categories[k].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .disable_x_mesh()
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let width = 0.8 / n_grp as f64;
+        for (g, (label, values)) in self.groups.iter().enumerate() {
+            let color = series_color(g);
+            let bars = values
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.is_finite())
+                .map(|(c, &v)| {
+                    let left = c as f64 + 0.1 + g as f64 * width;
+                    Rectangle::new([(left, 0.0), (left + width * 0.92, v)], color.filled())
+                });
+            chart
+                .draw_series(bars)
+                .map_err(|e| e.to_string())?
+                .label(label.clone())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled())
+                });
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(0.0, 0.0), (n_cat as f64, 0.0)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(|e| e.to_string())?;
+        if let Some((label, t)) = &self.threshold {
+            let t = *t;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(0.0, t), (n_cat as f64, t)],
+                    6,
+                    4,
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 12, y)], BLACK));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
+/// A heat map of cells on a (x, y) plane, e.g. a kurtogram: frequency band against level.
+#[derive(Debug, Clone, Default)]
+pub struct HeatMap {
+    /// Panel title.
+    pub title: String,
+    /// Abscissa label (with unit).
+    pub x_label: String,
+    /// Ordinate label.
+    pub y_label: String,
+    /// Cells `(x_low, x_high, y_low, y_high, value)`.
+    pub cells: Vec<(f64, f64, f64, f64, f64)>,
+    /// The ordinate grows downwards (a kurtogram's level 0 on top).
+    pub y_down: bool,
+}
+
+impl HeatMap {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let finite = || self.cells.iter().filter(|c| c.4.is_finite());
+        let x0 = finite().map(|c| c.0).fold(f64::INFINITY, f64::min);
+        let x1 = finite().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max);
+        let y0 = finite().map(|c| c.2).fold(f64::INFINITY, f64::min);
+        let y1 = finite().map(|c| c.3).fold(f64::NEG_INFINITY, f64::max);
+        let v0 = finite().map(|c| c.4).fold(f64::INFINITY, f64::min);
+        let v1 = finite().map(|c| c.4).fold(f64::NEG_INFINITY, f64::max);
+        let (x0, x1) = fix_range(x0, x1);
+        let (y0, y1) = fix_range(y0, y1);
+        let (v0, v1) = fix_range(v0, v1);
+        let y_range = if self.y_down { y1..y0 } else { y0..y1 };
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, y_range)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .disable_mesh()
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        // A blue → yellow ramp (light = large).
+        let color = |v: f64| {
+            let t = ((v - v0) / (v1 - v0)).clamp(0.0, 1.0);
+            let lerp = |a: f64, b: f64| (a + t * (b - a)).round() as u8;
+            RGBColor(lerp(40.0, 250.0), lerp(30.0, 230.0), lerp(120.0, 40.0))
+        };
+        chart
+            .draw_series(
+                finite().map(|c| Rectangle::new([(c.0, c.2), (c.1, c.3)], color(c.4).filled())),
+            )
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+}
+
 /// One panel of a figure.
 #[derive(Debug, Clone)]
 pub enum Panel {
@@ -348,6 +506,10 @@ pub enum Panel {
     Lines(LinePlot),
     /// Grouped bars.
     Bars(BarPlot),
+    /// Grouped bars with negative values and a threshold.
+    Margins(MarginPlot),
+    /// A heat map.
+    Heat(HeatMap),
 }
 
 /// Writes `panels` as an SVG grid of `columns` columns, each panel `panel_size` pixels.
@@ -376,6 +538,8 @@ pub fn write_svg(
             match panel {
                 Panel::Lines(p) => p.draw(area),
                 Panel::Bars(p) => p.draw(area),
+                Panel::Margins(p) => p.draw(area),
+                Panel::Heat(p) => p.draw(area),
             }
             .map_err(err)?;
         }

@@ -533,3 +533,58 @@ fn baseline_recording_switches_to_the_residual_plot() {
     assert_eq!(v["verdict"], "inner_race");
     assert_eq!(v["threshold"], 5.0);
 }
+
+#[test]
+fn diagnose_plot_writes_the_engineers_figure() {
+    let x = outer_race_like();
+    let input = write_f32("plot_diag.f32", &x);
+    let svg = temp("diagnose_figure.svg");
+    let svg_s = svg.to_str().unwrap();
+    let (code, _, err) = machdiag(&[
+        "diagnose",
+        &input,
+        "--fs",
+        "12000",
+        "--shaft-hz",
+        "29.95",
+        "--bearing",
+        "skf-6205",
+        "--unit",
+        "g",
+        "--plot",
+        svg_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.starts_with("<svg") || text.contains("<svg"),
+        "not an SVG"
+    );
+    for needle in [
+        "squared envelope spectrum",
+        "kurtogram",
+        "margins (score / threshold)",
+        "threshold",
+        "first 0.100 s of",
+        "acceleration (g)",
+        "plot_diag.f32",
+    ] {
+        assert!(text.contains(needle), "the figure lacks {needle:?}");
+    }
+    // The figure is SVG: another extension is refused before any work.
+    assert_fails(
+        &[
+            "diagnose",
+            &input,
+            "--fs",
+            "12000",
+            "--shaft-hz",
+            "29.95",
+            "--bearing",
+            "skf-6205",
+            "--plot",
+            "figure.png",
+        ],
+        "ending in .svg",
+    );
+}

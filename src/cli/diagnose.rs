@@ -1,6 +1,6 @@
 //! `machdiag diagnose`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
@@ -8,7 +8,7 @@ use machdiag::featureplot::{
     AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, FaultKind,
     Feature, Verdict,
 };
-use machdiag::figures::diagnosis_figure;
+use machdiag::figures::{diagnosis_figure, fused_figure};
 use machdiag::simulation::{BearingScenario, FaultSite};
 use serde_json::json;
 
@@ -78,6 +78,10 @@ pub struct DiagnoseArgs {
     /// Write the diagnosis figure (SVG) here.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Unit of the samples, for the figure's axes: `g` or `m/s2` (default: "input units";
+    /// the CWRU files hold g).
+    #[arg(long, value_parser = ["g", "m/s2"])]
+    pub unit: Option<String>,
     /// Print the result as JSON on standard output instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -124,6 +128,9 @@ fn demo() -> Result<(Vec<f64>, f64, f64), CliError> {
 }
 
 pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
+    if let Some(path) = &args.plot {
+        check_svg_path(path)?;
+    }
     let (samples, fs, speed, source, kinematics) = match &args.file {
         None => {
             let (s, fs, shaft) = demo()?;
@@ -186,16 +193,18 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     pipeline.kurtogram = true;
     let report = pipeline.run(&samples, fs)?;
     if let Some(path) = &args.plot {
-        if let Some(fp) = &report.feature_plot {
-            diagnosis_figure(
-                path,
-                "machdiag diagnose",
-                &samples,
-                fs,
-                fp,
-                Feature::ShapeFactor,
-            )?;
-        }
+        let (lo, hi) = pipeline.speed.range_hz();
+        let name = Path::new(&source)
+            .file_name()
+            .map_or(source.clone(), |n| n.to_string_lossy().into_owned());
+        let title = format!(
+            "{name} ({:.0}-{:.0} rpm, {} balls, {} Hz)",
+            lo * 60.0,
+            hi * 60.0,
+            pipeline.kinematics.balls(),
+            fs
+        );
+        fused_figure(path, &title, &samples, fs, &report, &unit_label(&args))?;
     }
     if args.json {
         print_json(&fused_json(&source, &samples, fs, &pipeline, &report));
@@ -203,6 +212,30 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         print_fused(&source, &samples, fs, &pipeline, &report);
     }
     Ok(())
+}
+
+/// The samples' unit for the figure: `--unit`, else g for the formats that hold CWRU's g.
+fn unit_label(args: &DiagnoseArgs) -> String {
+    match args.unit.as_deref() {
+        Some("m/s2") => "m/s²".to_string(),
+        Some(u) => u.to_string(),
+        None => "input units".to_string(),
+    }
+}
+
+/// A figure path must end in `.svg` (the figures are SVG).
+pub fn check_svg_path(path: &Path) -> Result<(), CliError> {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+    {
+        Ok(())
+    } else {
+        Err(CliError::Usage(format!(
+            "--plot {}: the figure is SVG; give a file name ending in .svg",
+            path.display()
+        )))
+    }
 }
 
 fn print_json(v: &serde_json::Value) {

@@ -49,7 +49,7 @@ struct Cli {
 enum Command {
     /// Diagnose a bearing from a vibration recording (without FILE: a built-in simulated
     /// inner-race fault of the dissertation's bearing at 35 Hz, 76.8 kHz).
-    Diagnose(diagnose::DiagnoseArgs),
+    Diagnose(Box<diagnose::DiagnoseArgs>),
     /// Compute a feature plot and write it as CSV or JSON.
     Featureplot(featureplot_cmd::FeaturePlotArgs),
     /// Simulate a ball bearing with localized faults and write its housing vibration.
@@ -241,7 +241,7 @@ pub fn run() -> Result<(), CliError> {
         }
     };
     match cli.command {
-        Command::Diagnose(args) => diagnose::run(args),
+        Command::Diagnose(args) => diagnose::run(*args),
         Command::Featureplot(args) => featureplot_cmd::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Observability(args) => observability_cmd::run(args),
