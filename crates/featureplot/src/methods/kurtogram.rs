@@ -30,7 +30,7 @@
 //! f_s/(3·2^k). The levels are 0, 1, 1.6, 2, 2.6, …, K.
 //!
 //! `benches/peers/kurtogram.py` is an independent NumPy/SciPy implementation of the same
-//! definition; `tests/kurtogram.rs` checks the two maps agree to 1e-10.
+//! definition; `crates/featureplot/tests/kurtogram.rs` checks the two maps agree to 1e-10.
 
 use rustfft::num_complex::Complex64;
 

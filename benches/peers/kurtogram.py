@@ -1,0 +1,73 @@
+"""Independent NumPy/SciPy peer of featureplot's fast kurtogram (Antoni, MSSP 21, 2007),
+written from the definition in crates/featureplot/src/methods/kurtogram.rs' documentation:
+
+  prototypes p2 = scipy.signal.firwin(17, 1/8 cycle/sample) and p3 = firwin(25, 1/12)
+  (Hamming, unit DC gain); binary split by h = p2 e^{j2 pi n/8}, g = p2 e^{j2 pi 3n/8},
+  scipy.signal.lfilter, keep samples 0, 2, 4, ..., the upper child times (-1)^m; ternary
+  split by t_k = p3 e^{j2 pi (2k+1) n/12}, decimate by 3, the middle child times (-1)^m;
+  level 0: real kurtosis E x^4 / (E x^2)^2 - 3 of x - mean; other levels
+  E|c|^4 / (E|c|^2)^2 - 2; levels 0, 1, 1.585, 2, ..., K, a ternary level k + log2 3 only
+  while it is <= K.
+
+Prints the map of the test signal of crates/featureplot/tests/kurtogram.rs (N = 4096, an
+LCG noise with a decaying 0.3-cycle/sample burst every 97 samples), K = 4, to 17 digits.
+
+Run: python3 benches/peers/kurtogram.py
+"""
+import numpy as np
+from scipy.signal import firwin, lfilter
+
+MASK = (1 << 64) - 1
+
+
+def test_signal(n=4096):
+    state = 1
+    x = np.empty(n)
+    for i in range(n):
+        state = (6364136223846793005 * state + 1442695040888963407) & MASK
+        x[i] = (state >> 11) * 2.0**-53 - 0.5
+    for start in range(0, n, 97):
+        k = np.arange(min(40, n - start))
+        x[start + k] += 2.0 * np.exp(-k / 8.0) * np.cos(2 * np.pi * 0.3 * k)
+    return x
+
+
+def ckurt(c):
+    p = np.abs(c) ** 2
+    return np.mean(p * p) / np.mean(p) ** 2 - 2.0
+
+
+def kurtogram(x, levels):
+    x = x - x.mean()
+    rows = [(0.0, [np.mean(x**4) / np.mean(x**2) ** 2 - 3.0])]
+    p2 = firwin(17, 1 / 8, fs=1.0)
+    p3 = firwin(25, 1 / 12, fs=1.0)
+    n2, n3 = np.arange(17), np.arange(25)
+    h = p2 * np.exp(2j * np.pi * n2 / 8)
+    g = p2 * np.exp(2j * np.pi * 3 * n2 / 8)
+    t = [p3 * np.exp(2j * np.pi * (2 * k + 1) * n3 / 12) for k in range(3)]
+    nodes = [x.astype(complex)]
+    for k in range(levels):
+        if k + np.log2(3) <= levels:
+            thirds = []
+            for c in nodes:
+                for j in range(3):
+                    y = lfilter(t[j], 1.0, c)[::3]
+                    if j == 1:
+                        y = y * (-1.0) ** np.arange(len(y))
+                    thirds.append(ckurt(y))
+            rows.append((k + np.log2(3), thirds))
+        children = []
+        for c in nodes:
+            lo = lfilter(h, 1.0, c)[::2]
+            hi = lfilter(g, 1.0, c)[::2] * (-1.0) ** np.arange(len(c[::2]))
+            children += [lo, hi]
+        rows.append((k + 1.0, [ckurt(c) for c in children]))
+        nodes = children
+    rows.sort(key=lambda r: r[0])
+    return rows
+
+
+if __name__ == "__main__":
+    for level, values in kurtogram(test_signal(), 4):
+        print(f"{level:.6f}: " + ", ".join(f"{v:.17e}" for v in values))
