@@ -3,6 +3,8 @@
 //! module documentation of `featureplot::methods::kurtogram`): the whole map of the same
 //! test signal, K = 4, equal to 1e-10.
 
+#![allow(clippy::excessive_precision)] // the peer's 17 digits, kept as printed
+
 use featureplot::methods::kurtogram;
 
 /// The peer's map: (level, kurtosis of each band, lowest first).
