@@ -277,67 +277,20 @@ pub struct BarPlot {
 }
 
 impl BarPlot {
+    /// Drawn as a [`MarginPlot`] of the values clipped at zero, without a threshold.
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let n_cat = self.categories.len().max(1);
-        let n_grp = self.groups.len().max(1);
-        let y_max = self
-            .groups
-            .iter()
-            .flat_map(|(_, v)| v.iter().copied())
-            .filter(|v| v.is_finite())
-            .fold(0.0_f64, f64::max)
-            .max(1e-12)
-            * 1.15;
-        let mut chart = ChartBuilder::on(area)
-            .caption(&self.title, ("sans-serif", 18))
-            .margin(8)
-            .x_label_area_size(38)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..n_cat as f64, 0.0..y_max)
-            .map_err(|e| e.to_string())?;
-        let categories = self.categories.clone();
-        chart
-            .configure_mesh()
-            .y_desc(&self.y_label)
-            .x_labels(n_cat * 2 + 1)
-            .x_label_formatter(&|x| {
-                let k = x.floor() as usize;
-                if (x - k as f64 - 0.5).abs() < 0.26 && k < categories.len() {
-                    categories[k].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .disable_x_mesh()
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        let width = 0.8 / n_grp as f64;
-        for (g, (label, values)) in self.groups.iter().enumerate() {
-            let color = series_color(g);
-            let bars = values.iter().enumerate().map(|(c, &v)| {
-                let left = c as f64 + 0.1 + g as f64 * width;
-                Rectangle::new(
-                    [(left, 0.0), (left + width * 0.92, v.max(0.0))],
-                    color.filled(),
-                )
-            });
-            chart
-                .draw_series(bars)
-                .map_err(|e| e.to_string())?
-                .label(label.clone())
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled())
-                });
+        MarginPlot {
+            title: self.title.clone(),
+            y_label: self.y_label.clone(),
+            categories: self.categories.clone(),
+            groups: self
+                .groups
+                .iter()
+                .map(|(l, v)| (l.clone(), v.iter().map(|x| x.max(0.0)).collect()))
+                .collect(),
+            threshold: None,
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 12))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        Ok(())
+        .draw(area)
     }
 }
 

@@ -312,6 +312,21 @@ pub(crate) fn band_gain(f: f64, lo: f64, hi: f64, edge: f64) -> f64 {
     }
 }
 
+/// X(f) → `scale`·X(f)/|X(f)|, the bins below 1e-12 of the largest magnitude set to zero
+/// (the cepstral pre-whitening of a spectrum).
+pub(crate) fn unit_magnitude(spec: &mut [Complex64], scale: f64) {
+    let peak = spec.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    let floor = 1e-12 * peak;
+    for c in spec.iter_mut() {
+        let m = c.norm();
+        *c = if m > floor {
+            *c * (scale / m)
+        } else {
+            Complex64::new(0.0, 0.0)
+        };
+    }
+}
+
 /// Cepstral pre-whitening: the inverse FFT of X(f)/|X(f)| (bins below 1e-12 of the
 /// largest magnitude are left at zero), real part. The result has unit spectral magnitude
 /// at every bin; its scale is that of a unit-variance white signal times 1/sqrt(N).
@@ -322,16 +337,7 @@ pub fn whiten(signal: &[f64]) -> Vec<f64> {
     }
     let fft = FftPair::new(n);
     let mut spec = spectrum(signal, &fft);
-    let peak = spec.iter().map(|c| c.norm()).fold(0.0, f64::max);
-    let floor = 1e-12 * peak;
-    for c in spec.iter_mut() {
-        let m = c.norm();
-        *c = if m > floor {
-            *c / (m * n as f64)
-        } else {
-            Complex64::new(0.0, 0.0)
-        };
-    }
+    unit_magnitude(&mut spec, 1.0 / n as f64);
     fft.inverse.process(&mut spec);
     spec.iter().map(|c| c.re).collect()
 }

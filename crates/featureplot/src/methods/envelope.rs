@@ -241,16 +241,7 @@ impl SignalSpectrum {
         let n = signal.len();
         let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         planner.plan_fft_forward(n).process(&mut buf);
-        let peak = buf.iter().map(|c| c.norm()).fold(0.0, f64::max);
-        let floor = 1e-12 * peak;
-        for c in buf.iter_mut() {
-            let m = c.norm();
-            *c = if m > floor {
-                *c / m
-            } else {
-                Complex64::new(0.0, 0.0)
-            };
-        }
+        crate::preprocess::unit_magnitude(&mut buf, 1.0);
         let bins = buf[..n / 2 + 1].to_vec();
         planner.plan_fft_inverse(n).process(&mut buf);
         let white = buf.iter().map(|c| c.re / n as f64).collect();
