@@ -10,12 +10,16 @@
 //!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
 //!    and equalises resonances, leaving the impulsive part.
 //! 4. *Methods* ([`crate::methods`]): the squared envelope spectrum of the whole
-//!    prewhitened band; the squared envelope spectrum of the band the fast kurtogram of the
-//!    prewhitened signal selects (at least 4.5 × the highest fault frequency wide, so that
-//!    three harmonics and their sidebands pass); and the dissertation's feature plot.
-//!    Each gives a score per fault ([`evidence`]).
-//! 5. *Decision* ([`decision`]): per-method thresholds calibrated on healthy records only;
-//!    the largest margin wins; `multiple` only with support of its own.
+//!    prewhitened band; the squared envelope spectra of every band of the 1/3-binary tree
+//!    (at least 4.5 × the highest fault frequency wide, so that three harmonics and their
+//!    sidebands pass), each fault keeping the band where its lines are clearest
+//!    ([`crate::methods::bands`]); and the dissertation's feature plot of the prewhitened
+//!    signal. Each gives a score per fault ([`evidence`]): the envelope scores are −log₂ of
+//!    the chance that noise scores as high ([`crate::methods::envelope`]). The kurtogram is
+//!    computed for the report only when [`BearingDiagnosis::kurtogram`] asks for it.
+//! 5. *Decision* ([`decision`]): 20 bits for the envelope methods (checked on healthy
+//!    records only), 3 for the feature plot; the primary fault keeps its support without
+//!    the other detected faults' lines; `multiple` only with support of its own.
 //!
 //! ```
 //! use featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
@@ -59,7 +63,7 @@ pub const SLIP: f64 = 0.02;
 /// Default relative uncertainty of a nominal speed.
 pub const SPEED_UNCERTAINTY: f64 = 0.02;
 
-/// Width of the kurtogram's band relative to the highest fault frequency searched.
+/// Smallest width of a demodulation band relative to the highest fault frequency searched.
 pub const MIN_BAND_FACTOR: f64 = 4.5;
 
 /// What is known of the shaft speed.
