@@ -49,6 +49,11 @@
 //! * [`diagnosis`]: fault regions, indicators, threshold and verdict.
 //! * [`analysis`]: the whole algorithm on a signal, plus the spectral reference methods.
 //! * [`spectral`]: Welch PSD and squared envelope spectrum.
+//! * [`methods`]: the real-data methods: fast kurtogram, squared envelope spectra with
+//!   fault-line evidence in calibrated bits, the demodulation band chosen by that evidence,
+//!   shaft-speed refinement.
+//! * [`pipeline`]: `diagnose`'s fused decision (methods → evidence → decision) for
+//!   recordings the tool has never seen: [`pipeline::BearingDiagnosis`].
 //! * [`synthetic`]: McFadden–Smith style synthetic bearing signals.
 
 #![warn(missing_docs)]
