@@ -588,3 +588,23 @@ fn diagnose_plot_writes_the_engineers_figure() {
         "ending in .svg",
     );
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::Read;
+    // The feature plot's CSV of 2 s at 12 kHz is far larger than a pipe's buffer: reading a
+    // few bytes and closing the pipe makes the next write fail with a broken pipe.
+    let input = write_f32("pipe_input.f32", &outer_race_like());
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_machdiag"))
+        .args(["featureplot", &input, "--fs", "12000"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

@@ -12,6 +12,7 @@ use machdiag::figures::{diagnosis_figure, fused_figure};
 use machdiag::simulation::{BearingScenario, FaultSite};
 use serde_json::json;
 
+use super::say;
 use super::{load, parse_feature, BearingArgs, CliError, InputArgs};
 
 /// Arguments of `machdiag diagnose`.
@@ -263,8 +264,8 @@ fn report_no_signal(
             "reason": format!("no vibration: the signal is constant ({mean}) - check the sensor"),
         }));
     } else {
-        println!("source:   {source}");
-        println!("verdict:  no_signal (no vibration: the signal is constant at {mean} - check the sensor)");
+        say!("source:   {source}");
+        say!("verdict:  no_signal (no vibration: the signal is constant at {mean} - check the sensor)");
     }
     Ok(())
 }
@@ -328,9 +329,9 @@ fn print_fused(
 ) {
     let f = &r.fault_frequencies;
     let k = &pipeline.kinematics;
-    println!("source:   {source}");
+    say!("source:   {source}");
     let (lo, hi) = pipeline.speed.range_hz();
-    println!(
+    say!(
         "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched",
         samples.len(),
         fs,
@@ -338,7 +339,7 @@ fn print_fused(
         lo * 60.0,
         hi * 60.0
     );
-    println!(
+    say!(
         "bearing:  {} balls, d = {:.3} mm, D = {:.3} mm; at {:.1} rpm BPFI {:.2} Hz, BPFO {:.2} Hz, BF {:.2} Hz, FTF {:.2} Hz",
         k.balls(),
         k.ball_diameter_m() * 1e3,
@@ -358,19 +359,25 @@ fn print_fused(
             b.kurtosis
         )
     });
-    println!(
+    say!(
         "bands:    {} searched ({:.1} bits look-elsewhere cost){kurtogram}",
         r.bands.bands.len(),
         r.bands.cost_bits,
     );
-    println!();
-    println!(
+    say!();
+    say!(
         "{:<20} {:<11} {:>9} {:>9} {:>7} {:>11} {:>13}",
-        "method", "fault", "score", "threshold", "margin", "found Hz", "band Hz"
+        "method",
+        "fault",
+        "score",
+        "threshold",
+        "margin",
+        "found Hz",
+        "band Hz"
     );
     for m in &r.methods {
         for x in &m.faults {
-            println!(
+            say!(
                 "{:<20} {:<11} {:>9.1} {:>9.1} {:>7.2} {:>11.2} {:>13}",
                 m.method.name(),
                 x.kind.name(),
@@ -384,13 +391,13 @@ fn print_fused(
         }
     }
     if let Some(why) = &r.feature_plot_skipped {
-        println!("{:<20} not run: {why}", "feature_plot");
+        say!("{:<20} not run: {why}", "feature_plot");
     }
-    println!();
+    say!();
     let d = &r.decision;
     match d.verdict {
-        Verdict::Healthy => println!("verdict:  healthy (largest margin {:.2} < 1)", d.margin),
-        v => println!(
+        Verdict::Healthy => say!("verdict:  healthy (largest margin {:.2} < 1)", d.margin),
+        v => say!(
             "verdict:  {} (margin {:.2}; {})",
             v.name(),
             d.margin,
@@ -522,15 +529,15 @@ fn print_report(
     r: &AnalysisResult,
 ) {
     let f = &r.fault_frequencies;
-    println!("source:   {source}");
-    println!(
+    say!("source:   {source}");
+    say!(
         "signal:   {} samples at {} Hz ({:.3} s), shaft {:.3} Hz",
         samples.len(),
         fs,
         samples.len() as f64 / fs,
         analysis.shaft_hz
     );
-    println!(
+    say!(
         "bearing:  {} balls, d = {:.3} mm, D = {:.3} mm; BPFI {:.2} Hz, BPFO {:.2} Hz, BF {:.2} Hz, FTF {:.2} Hz",
         analysis.kinematics.balls(),
         analysis.kinematics.ball_diameter_m() * 1e3,
@@ -540,7 +547,7 @@ fn print_report(
         f.ball_fault_hz,
         f.ftf_hz
     );
-    println!(
+    say!(
         "method:   {} feature plot{}{}, threshold {}",
         analysis.feature.name(),
         if analysis.preprocessing.whiten {
@@ -555,13 +562,17 @@ fn print_report(
         },
         r.diagnosis.threshold
     );
-    println!();
-    println!(
+    say!();
+    say!(
         "{:<14} {:>10} {:>10} {:>10} {:>8}  detected",
-        "region", "centre Hz", "peak Hz", "indicator", "share"
+        "region",
+        "centre Hz",
+        "peak Hz",
+        "indicator",
+        "share"
     );
     for i in &r.diagnosis.indicators {
-        println!(
+        say!(
             "{:<14} {:>10.2} {:>10.2} {:>10.2} {:>7.1}%  {}",
             i.name,
             i.center_hz,
@@ -575,11 +586,11 @@ fn print_report(
             }
         );
     }
-    println!();
+    say!();
     if r.diagnosis.faults.is_empty() {
-        println!("verdict:  {}", r.diagnosis.verdict.name());
+        say!("verdict:  {}", r.diagnosis.verdict.name());
     } else {
-        println!(
+        say!(
             "verdict:  {} (severity {:.1} × threshold)",
             r.diagnosis.verdict.name(),
             r.diagnosis.severity

@@ -10,6 +10,7 @@ use machdiag::motor::{InductionMotor, LumpedRotor};
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 
+use super::say;
 use super::{write_file, CliError};
 
 /// Arguments of `machdiag ekf`.
@@ -190,7 +191,7 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
         })).collect::<Vec<_>>(),
         "mean_nis": nis_sum / rows.len().max(1) as f64,
     });
-    println!(
+    say!(
         "{}",
         serde_json::to_string_pretty(&summary).unwrap_or_default()
     );

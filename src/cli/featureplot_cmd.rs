@@ -114,7 +114,9 @@ pub fn run(args: FeaturePlotArgs) -> Result<(), CliError> {
     match &args.out {
         Some(path) => write_file(path, &text),
         None => {
-            print!("{text}");
+            // A closed pipe (`| head -1`) ends the output quietly.
+            use std::io::Write;
+            let _ = std::io::stdout().lock().write_all(text.as_bytes());
             Ok(())
         }
     }

@@ -11,6 +11,25 @@ use machdiag::featureplot::{BearingKinematics, Feature, FeatureError};
 use machdiag::input::{self, Format, InputError, Selection};
 use machdiag::plot::PlotError;
 
+/// Writes one line to standard output; a closed pipe (`| head -1`) ends the output quietly
+/// instead of panicking like `println!`.
+pub fn say_line(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}");
+}
+
+/// `println!` that tolerates a closed pipe ([`say_line`]).
+macro_rules! say {
+    () => {
+        $crate::cli::say_line("")
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::say_line(&format!($($arg)*))
+    };
+}
+pub(crate) use say;
+
 /// Everything the CLI reports as a one-line error.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {

@@ -9,6 +9,7 @@ use machdiag::observability::{
 };
 use serde_json::json;
 
+use super::say;
 use super::CliError;
 
 /// Arguments of `machdiag observability`.
@@ -143,32 +144,34 @@ pub fn run(args: ObservabilityArgs) -> Result<(), CliError> {
                 "sensor": n, "times_full_rank": full, "median_index": idx })).collect::<Vec<_>>(),
             "elapsed_s": elapsed,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        say!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return Ok(());
     }
     let full = a.unknowns.len();
     let observable = a.rank.iter().filter(|&&r| r == full).count();
-    println!("unknowns: {}", a.unknowns.join(", "));
-    println!(
+    say!("unknowns: {}", a.unknowns.join(", "));
+    say!(
         "full rank ({full}) at {observable} of {} times over {} s; analysis {elapsed:.3} s",
         a.times_s.len(),
         args.duration_s
     );
-    println!("{:>8} {:>6} {:>14}", "t (s)", "rank", "index");
+    say!("{:>8} {:>6} {:>14}", "t (s)", "rank", "index");
     let stride = (a.times_s.len() / 8).max(1);
     for i in (0..a.times_s.len()).step_by(stride) {
-        println!(
+        say!(
             "{:>8.3} {:>6} {:>14.4e}",
-            a.times_s[i], a.rank[i], a.index[i]
+            a.times_s[i],
+            a.rank[i],
+            a.index[i]
         );
     }
-    println!(
+    say!(
         "most to least observable at t = {:.2} s: {}",
         a.times_s[a.times_s.len() - 1],
         ranking.join(" > ")
     );
     if let Some((best, n, idx)) = candidates.first() {
-        println!("best sensor to add: {best} (full rank at {n} times, median index {idx:.3e})");
+        say!("best sensor to add: {best} (full rank at {n} times, median index {idx:.3e})");
     }
     Ok(())
 }
