@@ -267,6 +267,14 @@ fn featureplot_writes_csv_and_json_files() {
 
 #[test]
 fn bad_input_gives_one_line_and_exit_code_2() {
+    // A simulated record too long to hold in memory is refused before it is allocated.
+    let out = temp("huge.csv").display().to_string();
+    for (flag, value) in [("--duration-s", "1e9"), ("--fs", "1e12")] {
+        assert_fails(
+            &["simulate", flag, value, "--out", &out, "--quiet"],
+            "output samples (duration × rate)",
+        );
+    }
     let missing = temp("does_not_exist.f32").display().to_string();
     assert_fails(
         &[

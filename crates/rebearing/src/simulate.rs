@@ -128,12 +128,15 @@ fn failure<T: TractionLaw>(model: &BearingModel<T>, e: CoreError) -> BearingErro
     }
 }
 
+/// The largest record [`simulate`] writes: duration × sampling rate samples per channel.
+pub const MAX_OUTPUT_SAMPLES: f64 = 1e8;
+
 /// Simulates `model` from its rolling start, observing each accepted step with `observer`.
 ///
 /// # Errors
 ///
-/// [`BearingError::InvalidOperatingPoint`] for a non-positive duration, rate or tolerance, or
-/// a negative settling time; [`BearingError::BlewUp`] (with the time and the state) when a
+/// [`BearingError::InvalidOperatingPoint`] for a non-positive duration, rate or tolerance, a
+/// negative settling time, or more than [`MAX_OUTPUT_SAMPLES`] output samples; [`BearingError::BlewUp`] (with the time and the state) when a
 /// state becomes non-finite; [`BearingError::Integration`] when the integration fails
 /// otherwise (step size underflow, with the time).
 pub fn simulate<T: TractionLaw, O: Observer>(
@@ -156,6 +159,12 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     }
     if !(options.atol_scale > 0.0 && options.atol_scale.is_finite()) {
         return bad("absolute tolerance scale", options.atol_scale, "(0, ∞)");
+    }
+    // The output holds every sample of every channel: refuse a record that cannot fit in
+    // memory before allocating it (1e8 samples are 22 min at 76.8 kHz).
+    let samples = options.duration_s * options.fs;
+    if samples > MAX_OUTPUT_SAMPLES {
+        return bad("output samples (duration × rate)", samples, "[1, 1e8]");
     }
     let p = model.default_params();
     let atol = model.absolute_tolerances(options.atol_scale);
