@@ -513,8 +513,17 @@ fn bad_input_gives_one_line_and_exit_code_2() {
 
 #[test]
 fn baseline_recording_switches_to_the_residual_plot() {
-    // CWRU file 105 (inner race, 12 kHz) against the 48 kHz normal baseline.
+    // CWRU file 105 (inner race, 12 kHz) against the 48 kHz normal baseline; without the
+    // data folder (a clone of the repository alone) the test notes it and passes, unless
+    // MACHDIAG_CWRU_DIR asks for the data.
     let dir = machdiag::input::cwru_dir();
+    if !dir.join("manifest.csv").exists() && std::env::var_os("MACHDIAG_CWRU_DIR").is_none() {
+        eprintln!(
+            "skipped: the CWRU data folder {} is absent; set MACHDIAG_CWRU_DIR to run this test",
+            dir.display()
+        );
+        return;
+    }
     let faulty = dir
         .join("cwru_de12k_ir007_0hp_105.f32")
         .display()
