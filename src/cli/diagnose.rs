@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::{
-    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, FaultKind,
-    Feature, Verdict,
+    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig,
+    FaultFrequencies, FaultKind, Feature, Verdict,
 };
 use machdiag::figures::{diagnosis_figure, fused_figure};
 use machdiag::simulation::{BearingScenario, FaultSite};
@@ -240,11 +240,13 @@ pub fn check_svg_path(path: &Path) -> Result<(), CliError> {
 }
 
 fn print_json(v: &serde_json::Value) {
-    use std::io::Write;
-    let text = serde_json::to_string_pretty(v).unwrap_or_default();
-    let mut out = std::io::stdout().lock();
-    // A closed pipe (`| head`) ends the output quietly.
-    let _ = writeln!(out, "{text}");
+    say!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
+}
+
+/// The `fault_frequencies_hz` object of both JSON schemas.
+fn fault_frequencies_json(f: &FaultFrequencies) -> serde_json::Value {
+    json!({"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
+        "ball_fault": f.ball_fault_hz, "bsf": f.bsf_hz, "ftf": f.ftf_hz})
 }
 
 fn report_no_signal(
@@ -315,8 +317,7 @@ fn fused_json(
             "bandwidth_hz": b.bandwidth_hz, "level": b.level, "kurtosis": b.kurtosis})),
         "methods": r.methods,
         "feature_plot_skipped": r.feature_plot_skipped,
-        "fault_frequencies_hz": {"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
-            "ball_fault": f.ball_fault_hz, "bsf": f.bsf_hz, "ftf": f.ftf_hz},
+        "fault_frequencies_hz": fault_frequencies_json(f),
     })
 }
 
@@ -516,8 +517,7 @@ fn to_json(
         "threshold": r.diagnosis.threshold,
         "search_hz": [r.diagnosis.search_hz.0, r.diagnosis.search_hz.1],
         "indicators": indicators,
-        "fault_frequencies_hz": {"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
-            "ball_fault": f.ball_fault_hz, "bsf": f.bsf_hz, "ftf": f.ftf_hz},
+        "fault_frequencies_hz": fault_frequencies_json(f),
     })
 }
 

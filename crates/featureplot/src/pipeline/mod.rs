@@ -326,8 +326,8 @@ impl BearingDiagnosis {
         // 3. Prewhitening: one FFT gives the whitened spectrum the bands are cut from, one
         // inverse FFT the whitened signal of the feature plot (and the kurtogram).
         let (spectrum, white) = SignalSpectrum::whitened_with(planner, signal, fs);
-        // 4. Methods: the whole band, every band of the tree, the kurtogram (when asked).
-        let whole = spectrum.squared_envelope_with(planner, (0.0, nyquist), max_hz)?;
+        // 4. Methods: every band of the tree (the whole band, its level 0, among them), the
+        // kurtogram (when asked).
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
         let bands = search_bands_with(
             planner,
@@ -336,6 +336,12 @@ impl BearingDiagnosis {
             &searches,
             max_hz,
         )?;
+        let whole = bands
+            .bands
+            .iter()
+            .position(|b| b.level == 0.0)
+            .map(|i| bands.spectra[i].clone())
+            .expect("the tree holds the whole band");
         let kgram = if self.kurtogram {
             let depth = ((nyquist / min_band).log2().floor().max(1.0) as usize)
                 .min(max_level(signal.len()));
