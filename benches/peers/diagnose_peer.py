@@ -85,7 +85,7 @@ def ses(W, n, fs, lo, hi, max_hz):
     base = np.zeros(m, complex)
     base[: len(idx)] = W[idx] * g[idx] / n
     a = np.fft.ifft(base) * m
-    e = np.abs(a) ** 2
+    e = a.real * a.real + a.imag * a.imag
     e -= e.mean()
     pad = 1
     while pad < 8 and res / pad > 0.25:
@@ -99,7 +99,8 @@ def ses(W, n, fs, lo, hi, max_hz):
     floor = np.empty_like(E)
     floor[pad:] = median_filter(E[pad:], size=2 * w + 1, mode="mirror")
     floor[:pad] = floor[pad]
-    z = LN2 * (E / np.maximum(floor, 1e-300)) ** 2
+    r = E / np.maximum(floor, 1e-300)
+    z = LN2 * r * r
     return step, z[:keep], res
 
 
