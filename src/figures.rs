@@ -197,13 +197,9 @@ pub fn fused_figure(
         freqs,
         env.floor.iter().map(|v| v / scale).collect(),
     ));
-    let ff = &report.fault_frequencies;
-    for (kind, hz) in [
-        (FaultKind::InnerRace, ff.bpfi_hz),
-        (FaultKind::OuterRace, ff.bpfo_hz),
-        (FaultKind::Ball, ff.ball_fault_hz),
-    ] {
-        ses = ses.with_band(kind.name().replace('_', " "), hz * 0.96, hz * 1.04);
+    for search in &report.searches {
+        let (lo, hi) = search.fundamental_hz;
+        ses = ses.with_band(search.kind.name().replace('_', " "), lo, hi);
     }
     if let Some(f) = strongest {
         let evidence = report

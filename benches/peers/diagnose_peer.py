@@ -6,7 +6,10 @@ and pipeline/decision.rs, not from the Rust code:
   band of the 1/3-binary tree (levels 0..4, at least 4.5 x the highest fault frequency wide);
   each line's power against the median within +-25 resolutions, p = e^-z (1 + L sqrt(pi z/3))
   for a window L resolutions wide (Rice); the comb's lines combined by Fisher's method
-  (scipy.special.gammaincc); -log2 p less log2(independent fundamentals) less log2(bands);
+  (scipy.special.gammaincc); every comb of a fault (inner race: with +-f_r sidebands and the
+  harmonics alone; ball: with +-FTF sidebands and BSF, the harmonics alone, the cage comb)
+  scored and the best kept, less log2(combs); -log2 p less log2(independent fundamentals)
+  less log2(bands);
   threshold 20 bits; the primary fault the one keeping its support without the other
   detected faults' lines; a second fault reported with own margin >= 1 and >= 1/4 of the first.
 
@@ -96,21 +99,43 @@ def ses(W, n, fs, lo, hi, max_hz):
     w = int(np.ceil(FLOOR_HALF_WIDTH * res / step))
     reach = min(keep + w, len(E))
     E = E[:reach]
-    floor = np.empty_like(E)
-    floor[pad:] = median_filter(E[pad:], size=2 * w + 1, mode="mirror")
-    floor[:pad] = floor[pad]
+    floor = running_median(E, w, keep, pad)
+    E = E[:keep]
     r = E / np.maximum(floor, 1e-300)
     z = LN2 * r * r
     return step, z[:keep], res
 
 
+def running_median(v, w, count, first):
+    """The median of v[k-w .. k+w] (clipped to the data, bins below `first` left out; the
+    upper median of an even count), taken every max(1, w // 5) bins and interpolated
+    linearly between, for k < count: the floor's discretisation as documented in
+    envelope.rs (`running_median`)."""
+    first = min(max(first, 1), len(v) - 1)
+    stride = max(w // 5, 1)
+    knots = list(range(0, max(count - 1, 1), stride)) + [max(count - 1, 1)]
+    knots = np.array(sorted(set(knots)))
+    full = median_filter(v, size=2 * w + 1, mode="nearest")  # exact where the window fits
+    med = np.empty(len(knots))
+    for i, k in enumerate(knots):
+        kk = min(k, len(v) - 1)
+        a, b = max(kk - w, first), min(max(kk, first) + w, len(v) - 1)
+        if a == kk - w and b == kk + w:
+            med[i] = full[kk]
+        else:
+            seg = v[a: b + 1] if a <= b else v[kk: kk + 1]
+            med[i] = np.partition(seg, len(seg) // 2)[len(seg) // 2]
+    return np.interp(np.arange(count), knots, med)
+
+
 def combs(kind):
     if kind == "outer":
         return [[(h, "h") for h in (1, 2, 3)]]
+    harmonics = [(h, "h") for h in (1, 2, 3)]
     if kind == "inner":
-        return [[(h, o) for h in (1, 2, 3) for o in ("h", "-fr", "+fr")]]
+        return [[(h, o) for h in (1, 2, 3) for o in ("h", "-fr", "+fr")], harmonics]
     return [[(h, o) for h in (1, 2, 3) for o in ("h", "-c", "+c")] + [(1, "half")],
-            [(h, "cage") for h in (1, 2, 3)]]
+            harmonics, [(h, "cage") for h in (1, 2, 3)]]
 
 
 def line_freq(h, o, f, sr, cr):
@@ -249,9 +274,19 @@ def diagnose(x, fs, shaft_hz, g):
     return ("multiple" if len(reported) > 1 else primary + ("_race" if primary != "ball" else "")), margins
 
 
-def decimate4(x):
-    from scipy.signal import decimate
-    return decimate(x, 4, ftype="fir")
+def decimate4(x, factor=4):
+    """The documented decimation of preprocess.rs: a Kaiser-windowed sinc (80 dB, pass band to
+    0.8 of the new Nyquist frequency, stop band from it; Kaiser's length and beta formulas),
+    centred, on the even extension of the record, every `factor`-th sample from the first."""
+    from scipy.signal import firwin, lfilter
+    nyq = 0.5 / factor
+    transition = nyq - 0.8 * nyq
+    taps = int(np.ceil((80.0 - 7.95) / (14.36 * transition))) + 1
+    taps += 1 - taps % 2
+    h = firwin(taps, 0.5 * (0.8 * nyq + nyq), window=("kaiser", 0.1102 * (80.0 - 8.7)), fs=1.0)
+    half = taps // 2
+    y = np.convolve(np.pad(x, half, mode="reflect"), h, mode="valid")
+    return y[::factor]
 
 
 def cwru(folder):

@@ -318,6 +318,8 @@ fn fused_json(
         "methods": r.methods,
         "feature_plot_skipped": r.feature_plot_skipped,
         "fault_frequencies_hz": fault_frequencies_json(f),
+        "search_hz": r.searches.iter().map(|s| (s.kind.name().to_string(),
+            json!([s.fundamental_hz.0, s.fundamental_hz.1]))).collect::<serde_json::Map<_, _>>(),
     })
 }
 

@@ -456,12 +456,28 @@ pub const CAGE_COMB: [CombLine; 3] = [
     line(3, LineOffset::Cage),
 ];
 
-/// Every comb of a fault: the fault's own lines ([`fault_comb`]) and, for a ball fault, the
-/// cage comb ([`CAGE_COMB`]). A fault's score is its best comb's, less log₂ of the number
-/// of combs tried.
+/// The fault frequency's harmonics 1–3 alone: the comb of an outer-race fault, and the
+/// second comb of an inner-race or ball fault whose modulation sidebands are weak.
+///
+/// Sidebands need a modulation: an inner-race fault's at f_r only when the fault turns
+/// through a load zone (a radial load; under a pure axial load every ball is equally
+/// loaded), a ball fault's at FTF likewise. Fisher's combination spends the evidence of the
+/// strong lines on the absent ones (three harmonics at 25, 7 and 7 bits score about 31 bits
+/// alone but about 20 bits among six empty sidebands), so each fault with sidebands is also
+/// scored on its harmonics alone, and pays one more comb in its look-elsewhere cost.
+pub const HARMONIC_COMB: [CombLine; 3] = [
+    line(1, LineOffset::Harmonic),
+    line(2, LineOffset::Harmonic),
+    line(3, LineOffset::Harmonic),
+];
+
+/// Every comb of a fault: the fault's own lines ([`fault_comb`]); for an inner-race or ball
+/// fault also its harmonics alone ([`HARMONIC_COMB`]); for a ball fault also the cage comb
+/// ([`CAGE_COMB`]). A fault's score is its best comb's, less log₂ of the number of combs
+/// tried.
 pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
     use LineOffset::*;
-    const OUTER: [CombLine; 3] = [line(1, Harmonic), line(2, Harmonic), line(3, Harmonic)];
+    const OUTER: [CombLine; 3] = HARMONIC_COMB;
     const INNER: [CombLine; 9] = [
         line(1, Harmonic),
         line(1, MinusShaft),
@@ -486,8 +502,8 @@ pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
         line(1, Half),
     ];
     const OUTER_COMBS: [&[CombLine]; 1] = [&OUTER];
-    const INNER_COMBS: [&[CombLine]; 1] = [&INNER];
-    const BALL_COMBS: [&[CombLine]; 2] = [&BALL, &CAGE_COMB];
+    const INNER_COMBS: [&[CombLine]; 2] = [&INNER, &HARMONIC_COMB];
+    const BALL_COMBS: [&[CombLine]; 3] = [&BALL, &HARMONIC_COMB, &CAGE_COMB];
     match kind {
         FaultKind::OuterRace => &OUTER_COMBS,
         FaultKind::InnerRace => &INNER_COMBS,
@@ -862,5 +878,56 @@ mod tests {
             above4 += usize::from(e.score >= 4.0);
         }
         assert!(above4 <= 8, "{above4} of 40 noise records reach 4 bits");
+    }
+
+    /// Impacts at `f` Hz ringing at 3 kHz, amplitude-modulated by 1 + m·cos(2π f_r t), in
+    /// white noise.
+    fn impacts(n: usize, fs: f64, f: f64, fr: f64, m: f64, seed: u64) -> Vec<f64> {
+        let mut x = gaussian(n, seed);
+        let period = fs / f;
+        let mut k = 0.0;
+        while k < n as f64 {
+            let start = k.round() as usize;
+            let a = 1.0 + m * (2.0 * std::f64::consts::PI * fr * k / fs).cos();
+            for j in 0..200.min(n - start.min(n)) {
+                let t = j as f64 / fs;
+                x[start + j] +=
+                    1.5 * a * (-700.0 * t).exp() * (2.0 * std::f64::consts::PI * 3_000.0 * t).sin();
+            }
+            k += period;
+        }
+        x
+    }
+
+    #[test]
+    fn inner_race_without_sidebands_scores_on_its_harmonics() {
+        // Without load-zone modulation an inner-race fault's envelope holds its harmonics
+        // only: the harmonic comb wins (three lines), and scores more than the comb with
+        // the six empty sidebands. With deep modulation the sideband comb wins.
+        let (fs, fr, bpfi) = (12_000.0, 29.95, 162.19);
+        let search = CombSearch {
+            kind: FaultKind::InnerRace,
+            fundamental_hz: (155.0, 168.0),
+            shaft_ratio: fr / bpfi,
+            cage_ratio: 0.398 * fr / bpfi,
+        };
+        let plain = impacts(24_000, fs, bpfi, fr, 0.0, 7);
+        let s = squared_envelope(&plain, fs, (2_000.0, 4_000.0), 600.0).unwrap();
+        let e = score_fault(&s, &search, &[]);
+        assert_eq!(e.lines.len(), 3, "{:?}", e.lines);
+        assert!(e.lines.iter().all(|l| l.offset == LineOffset::Harmonic));
+        let with_sidebands = score_comb(&s, &search, fault_comb(FaultKind::InnerRace), &[])
+            .unwrap()
+            .score;
+        assert!(
+            e.score > with_sidebands + 2.0,
+            "{} vs {with_sidebands}",
+            e.score
+        );
+
+        let modulated = impacts(24_000, fs, bpfi, fr, 0.9, 7);
+        let s = squared_envelope(&modulated, fs, (2_000.0, 4_000.0), 600.0).unwrap();
+        let e = score_fault(&s, &search, &[]);
+        assert_eq!(e.lines.len(), 9, "{:?}", e.lines);
     }
 }

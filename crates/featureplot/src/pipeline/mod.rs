@@ -169,6 +169,9 @@ pub struct DiagnosisReport {
     pub shaft_hz: f64,
     /// Fault frequencies at that speed.
     pub fault_frequencies: FaultFrequencies,
+    /// Each fault's search: the range of fundamentals its combs tried (Hz; the speed range
+    /// widened by the slip) and its sideband ratios.
+    pub searches: Vec<CombSearch>,
     /// The kurtogram of the prewhitened signal, when [`BearingDiagnosis::kurtogram`] asks
     /// for it (reported only: the bands are chosen by the fault evidence,
     /// [`crate::methods::bands`]).
@@ -443,6 +446,7 @@ impl BearingDiagnosis {
             speed,
             shaft_hz: shaft,
             fault_frequencies: freqs,
+            searches,
             kurtogram: kgram.as_ref().map(|k| k.0.clone()),
             band: kgram.map(|k| k.1),
             envelope: shown,
