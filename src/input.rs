@@ -45,12 +45,34 @@ pub enum InputError {
         /// The header (or the column count).
         available: String,
     },
-    /// A CSV cell is not a number.
-    #[error("{path}, row {row}, column {column}: '{cell}' is not a number")]
+    /// A CSV row has another number of fields than the header (or the first row).
+    #[error("{path}, line {line}: {fields} field(s) where the first row has {expected}{hint}")]
+    RaggedRow {
+        /// The file.
+        path: PathBuf,
+        /// Line number (1-based).
+        line: usize,
+        /// Fields found.
+        fields: usize,
+        /// Fields of the first row.
+        expected: usize,
+        /// What probably happened (decimal commas in a comma-separated file), or empty.
+        hint: String,
+    },
+    /// A .mat file or variable cannot be a recording.
+    #[error("{path}: {reason}")]
+    MatUnsupported {
+        /// The file.
+        path: PathBuf,
+        /// Why (a v7.3 file, no numeric array, a matrix, complex data).
+        reason: String,
+    },
+    /// A CSV cell is not a (finite) number.
+    #[error("{path}, line {row}, column {column}: '{cell}' is not a finite number")]
     BadCell {
         /// The file.
         path: PathBuf,
-        /// Row number (1-based, counting the header).
+        /// Line number (1-based, counting the header).
         row: usize,
         /// Column.
         column: String,
@@ -210,26 +232,94 @@ fn raw(path: &Path, sample_bytes: usize) -> Result<Recording, InputError> {
     })
 }
 
+/// The column separator of a CSV text: `;` or a tab when every one of the first lines has
+/// one (the separator of locales with decimal commas), else `,` when any has one, else
+/// runs of white space (`None`).
+fn sniff_delimiter(text: &str) -> Option<u8> {
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .take(20)
+        .collect();
+    for d in [';', '\t'] {
+        if !lines.is_empty() && lines.iter().all(|l| l.contains(d)) {
+            return Some(d as u8);
+        }
+    }
+    if lines.iter().any(|l| l.contains(','))
+        || lines
+            .iter()
+            .all(|l| !l.trim().contains(char::is_whitespace))
+    {
+        Some(b',')
+    } else {
+        None
+    }
+}
+
+/// A cell as a number: `1.5`, `-2e-3`, or with a decimal comma (`-0,083`) where the
+/// separator is not a comma.
+fn parse_cell(cell: &str, decimal_comma: bool) -> Option<f64> {
+    cell.parse::<f64>().ok().or_else(|| {
+        (decimal_comma && cell.matches(',').count() == 1 && !cell.contains('.'))
+            .then(|| cell.replace(',', ".").parse::<f64>().ok())
+            .flatten()
+    })
+}
+
+/// The rows of a CSV text (line number, fields), empty lines left out.
+fn csv_rows(
+    path: &Path,
+    text: &str,
+    delimiter: Option<u8>,
+) -> Result<Vec<(usize, Vec<String>)>, InputError> {
+    let mut out = Vec::new();
+    match delimiter {
+        Some(d) => {
+            let mut reader = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .flexible(true)
+                .delimiter(d)
+                .trim(csv::Trim::All)
+                .from_reader(text.as_bytes());
+            for record in reader.records() {
+                let record = record.map_err(|e| unreadable(path, e))?;
+                if record.iter().all(|c| c.is_empty()) {
+                    continue;
+                }
+                let line = record
+                    .position()
+                    .map_or(out.len() + 1, |p| p.line() as usize);
+                out.push((line, record.iter().map(str::to_string).collect()));
+            }
+        }
+        None => {
+            for (k, l) in text.lines().enumerate() {
+                let fields: Vec<String> = l.split_whitespace().map(str::to_string).collect();
+                if !fields.is_empty() {
+                    out.push((k + 1, fields));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
 fn csv_column(path: &Path, column: Option<&str>) -> Result<Recording, InputError> {
     let text = std::fs::read_to_string(path).map_err(|e| unreadable(path, e))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let mut rows = reader.records();
-    let first = match rows.next() {
-        None => {
-            return Err(InputError::Empty {
-                path: path.to_path_buf(),
-            })
-        }
-        Some(r) => r.map_err(|e| unreadable(path, e))?,
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let delimiter = sniff_delimiter(text);
+    let decimal_comma = delimiter != Some(b',');
+    let rows = csv_rows(path, text, delimiter)?;
+    let Some((_, first)) = rows.first() else {
+        return Err(InputError::Empty {
+            path: path.to_path_buf(),
+        });
     };
     // A first row with any non-numeric cell is a header.
-    let is_header = first.iter().any(|c| c.parse::<f64>().is_err());
+    let is_header = first.iter().any(|c| parse_cell(c, decimal_comma).is_none());
     let names: Vec<String> = if is_header {
-        first.iter().map(str::to_string).collect()
+        first.clone()
     } else {
         (0..first.len()).map(|i| i.to_string()).collect()
     };
@@ -253,31 +343,35 @@ fn csv_column(path: &Path, column: Option<&str>) -> Result<Recording, InputError
         },
     };
     let column_name = names.get(index).cloned().unwrap_or_default();
-    let mut samples = Vec::new();
-    let mut parse_row = |record: &csv::StringRecord, row: usize| -> Result<(), InputError> {
-        let cell = record.get(index).ok_or_else(|| InputError::MissingColumn {
-            path: path.to_path_buf(),
-            column: column_name.clone(),
-            available: available.clone(),
-        })?;
-        let v = cell.parse::<f64>().map_err(|_| InputError::BadCell {
-            path: path.to_path_buf(),
-            row,
-            column: column_name.clone(),
-            cell: cell.to_string(),
-        })?;
-        samples.push(v);
-        Ok(())
-    };
-    if !is_header {
-        parse_row(&first, 1)?;
-    }
-    for (k, record) in rows.enumerate() {
-        let record = record.map_err(|e| unreadable(path, e))?;
-        if record.iter().all(|c| c.is_empty()) {
-            continue;
+    let expected = first.len();
+    let mut samples = Vec::with_capacity(rows.len());
+    for (line, fields) in rows.iter().skip(usize::from(is_header)) {
+        if fields.len() != expected {
+            let hint = if delimiter == Some(b',') && fields.len() > expected {
+                " - decimal commas in a comma-separated file? Use '.' for decimals or ';' between columns".to_string()
+            } else {
+                String::new()
+            };
+            return Err(InputError::RaggedRow {
+                path: path.to_path_buf(),
+                line: *line,
+                fields: fields.len(),
+                expected,
+                hint,
+            });
         }
-        parse_row(&record, k + 2)?;
+        let cell = &fields[index];
+        match parse_cell(cell, decimal_comma) {
+            Some(v) if v.is_finite() => samples.push(v),
+            _ => {
+                return Err(InputError::BadCell {
+                    path: path.to_path_buf(),
+                    row: *line,
+                    column: column_name.clone(),
+                    cell: cell.clone(),
+                })
+            }
+        }
     }
     Ok(Recording {
         samples,
@@ -318,8 +412,32 @@ fn wav(path: &Path, channel: usize) -> Result<Recording, InputError> {
 }
 
 fn mat(path: &Path, variable: Option<&str>) -> Result<Recording, InputError> {
-    let file = std::fs::File::open(path).map_err(|e| unreadable(path, e))?;
-    let mat = matfile::MatFile::parse(file).map_err(|e| unreadable(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| unreadable(path, e))?;
+    let unsupported = |reason: String| InputError::MatUnsupported {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let header = String::from_utf8_lossy(&bytes[..bytes.len().min(116)]);
+    if header.starts_with("MATLAB 7.3") {
+        return Err(unsupported(
+            "a MATLAB v7.3 (HDF5) file; save it with save(..., '-v7') or export CSV".into(),
+        ));
+    }
+    if bytes.len() < 128 || !header.starts_with("MATLAB") {
+        return Err(unsupported(format!(
+            "not a MATLAB v5/v7 .mat file ({} bytes, no 'MATLAB 5.0 MAT-file' header)",
+            bytes.len()
+        )));
+    }
+    let mat = matfile::MatFile::parse(bytes.as_slice())
+        .map_err(|e| unsupported(format!("not a readable .mat file (truncated?): {e}")))?;
+    if mat.arrays().is_empty() {
+        return Err(unsupported(
+            "holds no numeric array (truncated, or only structs / cell arrays, which are not \
+             read: save the signal as a plain numeric variable)"
+                .into(),
+        ));
+    }
     let names: Vec<&str> = mat.arrays().iter().map(|a| a.name()).collect();
     let available = names.join(", ");
     let array = match variable {
@@ -348,7 +466,27 @@ fn mat(path: &Path, variable: Option<&str>) -> Result<Recording, InputError> {
             }
         }
     };
+    let dims = array.size();
+    if dims.iter().filter(|&&d| d > 1).count() > 1 {
+        let shape: Vec<String> = dims.iter().map(usize::to_string).collect();
+        return Err(unsupported(format!(
+            "variable '{}' is a {} array; a recording is one vector (save one channel)",
+            array.name(),
+            shape.join(" × ")
+        )));
+    }
     use matfile::NumericData as N;
+    let complex = match array.data() {
+        N::Double { imag, .. } => imag.is_some(),
+        N::Single { imag, .. } => imag.is_some(),
+        _ => false,
+    };
+    if complex {
+        return Err(unsupported(format!(
+            "variable '{}' is complex; a recording is real",
+            array.name()
+        )));
+    }
     let samples: Vec<f64> = match array.data() {
         N::Double { real, .. } => real.clone(),
         N::Single { real, .. } => real.iter().map(|&v| v as f64).collect(),

@@ -39,11 +39,14 @@ fn json(stdout: &str) -> serde_json::Value {
     serde_json::from_str(stdout).expect("valid JSON on stdout")
 }
 
-/// One-line error on stderr, exit code 2.
+/// One-line error on stderr (after any warnings about the signal), exit code 2.
 fn assert_fails(args: &[&str], needle: &str) {
     let (code, _, err) = machdiag(args);
     assert_eq!(code, 2, "{args:?}: stderr {err}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with("warning: "))
+        .collect();
     assert_eq!(lines.len(), 1, "{args:?}: {err}");
     assert!(
         lines[0].starts_with("error: ") && lines[0].contains(needle),
@@ -351,7 +354,7 @@ fn bad_input_gives_one_line_and_exit_code_2() {
             "--column",
             "b",
         ],
-        "row 3, column b: 'x' is not a number",
+        "line 3, column b: 'x' is not a finite number",
     );
 
     let nan = temp("nan.csv");
@@ -371,7 +374,7 @@ fn bad_input_gives_one_line_and_exit_code_2() {
             "--rpm",
             "1800",
         ],
-        "sample 1234 is not finite",
+        "line 1235, column 0: 'nan' is not a finite number",
     );
 
     let x = outer_race_like();

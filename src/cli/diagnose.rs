@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::{
     AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig,
@@ -183,11 +184,21 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
             args.speed_uncertainty
         )));
     }
-    if args.method == "feature-plot" || args.baseline.is_some() {
-        return run_feature_plot(&args, &samples, fs, speed.center_hz(), &source, kinematics);
-    }
     if let Some(dead) = BearingDiagnosis::no_signal(&samples) {
         return report_no_signal(&args, &source, &samples, fs, dead.mean);
+    }
+    let warnings = signal_warnings(&samples);
+    if !args.frequencies.is_empty() && args.method != "feature-plot" && args.baseline.is_none() {
+        eprintln!(
+            "warning: --frequency is watched by --method feature-plot only; the fused \
+             diagnosis does not use it"
+        );
+    }
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    if args.method == "feature-plot" || args.baseline.is_some() {
+        return run_feature_plot(&args, &samples, fs, speed.center_hz(), &source, kinematics);
     }
     let mut pipeline = BearingDiagnosis::new(kinematics, speed);
     // The kurtogram is reported (its most impulsive band), not used by the decision.
@@ -208,7 +219,9 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         fused_figure(path, &title, &samples, fs, &report, &unit_label(&args))?;
     }
     if args.json {
-        print_json(&fused_json(&source, &samples, fs, &pipeline, &report));
+        let mut v = fused_json(&source, &samples, fs, &pipeline, &report);
+        v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
+        print_json(&v);
     } else {
         print_fused(&source, &samples, fs, &pipeline, &report);
     }

@@ -48,6 +48,16 @@ pub struct FeaturePlotArgs {
 
 pub fn run(args: FeaturePlotArgs) -> Result<(), CliError> {
     let (samples, fs) = load(&args.file, &args.input)?;
+    if let Some(dead) = machdiag::featureplot::pipeline::BearingDiagnosis::no_signal(&samples) {
+        return Err(CliError::Usage(format!(
+            "{}: no vibration: the signal is constant ({}) - check the sensor",
+            args.file.display(),
+            dead.mean
+        )));
+    }
+    for w in machdiag::featureplot::pipeline::checks::signal_warnings(&samples) {
+        eprintln!("warning: {w}");
+    }
     let mut pre = Preprocessing::default()
         .with_derivative(args.derivative)?
         .with_decimation(args.decimate)?
@@ -69,6 +79,17 @@ pub fn run(args: FeaturePlotArgs) -> Result<(), CliError> {
     };
     let plot = FeaturePlotter::new(set)?.compute(&y, fs, range)?;
     let features: Vec<Feature> = plot.features().to_vec();
+    for &f in &features {
+        let values = plot.values(f).unwrap_or_default();
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "{} is undefined (0/0) at n = {}: the preprocessed signal has segments that \
+                 are all zero (a constant signal with --no-rectify, or drop-outs)",
+                f.name(),
+                plot.segment_sizes()[k]
+            )));
+        }
+    }
     let freqs = plot.frequencies_hz();
     let as_json = args.json
         || args

@@ -239,7 +239,14 @@ pub fn parse_feature(s: &str) -> Result<Feature, String> {
 
 /// Parses and dispatches the command line.
 pub fn run() -> Result<(), CliError> {
-    let cli = match Cli::try_parse() {
+    use clap::{CommandFactory, FromArgMatches};
+    // Negative numbers are values (`--fs -12000` reaches the range check and its typed
+    // error instead of clap's "unexpected argument '-1'").
+    let command = Cli::command().mut_subcommands(|c| c.allow_negative_numbers(true));
+    let parsed = command
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;

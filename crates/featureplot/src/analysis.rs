@@ -95,6 +95,16 @@ impl BearingAnalysis {
     pub fn regions(&self) -> Result<Vec<FaultRegion>, FeatureError> {
         let freqs = self.kinematics.fault_frequencies(self.shaft_hz)?;
         let mut regions = FaultRegion::bearing_regions(&freqs, self.config.relative_tolerance)?;
+        let builtin: Vec<String> = regions.iter().map(|r| r.name.clone()).collect();
+        for (k, (name, _)) in self.extra_frequencies.iter().enumerate() {
+            if builtin.contains(name) || self.extra_frequencies[..k].iter().any(|(n, _)| n == name)
+            {
+                return Err(FeatureError::DuplicateRegion {
+                    name: name.clone(),
+                    builtin: builtin.join(", "),
+                });
+            }
+        }
         for (name, f) in &self.extra_frequencies {
             regions.push(FaultRegion::new(
                 name.clone(),
@@ -104,6 +114,12 @@ impl BearingAnalysis {
             )?);
         }
         Ok(regions)
+    }
+
+    /// The bearing's own fault regions (without the extra frequencies).
+    fn bearing_regions(&self) -> Result<Vec<FaultRegion>, FeatureError> {
+        let freqs = self.kinematics.fault_frequencies(self.shaft_hz)?;
+        FaultRegion::bearing_regions(&freqs, self.config.relative_tolerance)
     }
 
     /// Checks that every region can be seen in a signal of `len` samples at `fs`.
@@ -230,6 +246,13 @@ impl BearingAnalysis {
             }
         } else {
             self.config.clone()
+        };
+        // The indicators' statistics come from the bearing's own search range: a further
+        // watched frequency widens the plot, never the range the built-in indicators are
+        // measured against.
+        let config = DiagnosisConfig {
+            search_hz: Some(self.config.search_for(&self.bearing_regions()?)),
+            ..config
         };
         let diagnosis = diagnose_curve(&curve.frequencies_hz(), values, &regions, &config)?;
         Ok(AnalysisResult {

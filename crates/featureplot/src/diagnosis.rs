@@ -22,7 +22,8 @@
 //! dissertation's ratio is available as [`IndicatorScale::StandardDeviation`].
 //!
 //! *Normalised indicators* are the positive indicators as percentages of their sum (fault
-//! isolation); the magnitudes measure severity.
+//! isolation; the bearing's regions and further watched frequencies each among themselves);
+//! the magnitudes measure severity.
 //!
 //! *Detection and isolation*: a fault is detected when its indicator reaches the threshold
 //! ([`DEFAULT_THRESHOLD`], calibrated on healthy signals only). Detected faults are then
@@ -193,7 +194,8 @@ pub struct Indicator {
     pub half_width_hz: f64,
     /// Indicator value.
     pub value: f64,
-    /// Share of the positive indicators' sum (%).
+    /// Share of the positive indicators' sum of its group (%): the bearing's fault regions
+    /// share among themselves, further watched frequencies among themselves.
     pub percent: f64,
     /// Where the region's maximum lies (Hz).
     pub peak_frequency_hz: f64,
@@ -291,10 +293,23 @@ pub fn indicators(
             above_threshold: value >= threshold,
         });
     }
-    let total: f64 = out.iter().map(|i| i.value.max(0.0)).sum();
+    // Shares within each group (the bearing's faults; further watched frequencies), so a
+    // watched line never changes the bearing faults' shares.
+    let total = |bearing: bool| -> f64 {
+        out.iter()
+            .filter(|i| i.kind.is_some() == bearing)
+            .map(|i| i.value.max(0.0))
+            .sum()
+    };
+    let (bearing_total, extra_total) = (total(true), total(false));
     for i in &mut out {
-        i.percent = if total > 0.0 {
-            100.0 * i.value.max(0.0) / total
+        let t = if i.kind.is_some() {
+            bearing_total
+        } else {
+            extra_total
+        };
+        i.percent = if t > 0.0 {
+            100.0 * i.value.max(0.0) / t
         } else {
             0.0
         };
@@ -463,7 +478,8 @@ impl DiagnosisConfig {
 pub struct Diagnosis {
     /// Healthy, one fault type, or multiple.
     pub verdict: Verdict,
-    /// Names of the reported faults (bearing faults and user regions), strongest first.
+    /// Names of the reported faults, strongest first, then the further watched frequencies
+    /// above the threshold (which never change the verdict or the severity).
     pub faults: Vec<String>,
     /// One indicator per region.
     pub indicators: Vec<Indicator>,
@@ -512,7 +528,13 @@ pub fn diagnose_curve(
         config.scale,
         config.threshold,
     )?;
-    let mut candidates: Vec<&Indicator> = ind.iter().filter(|i| i.above_threshold).collect();
+    // The bearing's regions decide; further watched frequencies (regions without a fault
+    // kind) are reported when above the threshold but never change the bearing's verdict,
+    // its severity or which bearing faults are reported.
+    let mut candidates: Vec<&Indicator> = ind
+        .iter()
+        .filter(|i| i.above_threshold && i.kind.is_some())
+        .collect();
     candidates.sort_by(|a, b| b.value.total_cmp(&a.value));
     let strongest = candidates.first().map_or(f64::NEG_INFINITY, |i| i.value);
     let mut reported: Vec<&Indicator> = Vec::new();
@@ -545,9 +567,18 @@ pub fn diagnose_curve(
     } else {
         strongest / config.threshold
     };
+    let mut extra: Vec<&Indicator> = ind
+        .iter()
+        .filter(|i| i.above_threshold && i.kind.is_none())
+        .collect();
+    extra.sort_by(|a, b| b.value.total_cmp(&a.value));
     Ok(Diagnosis {
         verdict,
-        faults: reported.iter().map(|i| i.name.clone()).collect(),
+        faults: reported
+            .iter()
+            .chain(&extra)
+            .map(|i| i.name.clone())
+            .collect(),
         indicators: ind,
         threshold: config.threshold,
         severity,

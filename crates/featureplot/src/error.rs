@@ -100,6 +100,14 @@ pub enum FeatureError {
         /// What is wrong.
         reason: String,
     },
+    /// A further watched frequency named like a built-in fault region or another one.
+    #[error("a watched frequency named '{name}' exists already: names must differ from the built-in {builtin} and from each other")]
+    DuplicateRegion {
+        /// The repeated name.
+        name: String,
+        /// The built-in region names.
+        builtin: String,
+    },
     /// An empty selection (no features, no fault regions).
     #[error("no {what} selected")]
     EmptySelection {

@@ -1,6 +1,8 @@
 //! The diagnosis of a bearing from a real recording: methods → evidence → decision.
 //!
-//! 1. *Check the signal*: a constant (or all-zero) record is a dead sensor, `no_signal`.
+//! 1. *Check the signal*: a constant (or all-zero) record is a dead sensor, `no_signal`;
+//!    clipping and a sensor with a few quantisation levels only are warned of
+//!    ([`checks`]).
 //! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is estimated from the shaft
 //!    harmonics and reported. The fault lines are searched over the whole given speed range
 //!    widened by the rolling elements' slip (the fault-line comb over a fine speed grid), not
@@ -39,6 +41,7 @@
 //! assert!(d.decision.margin > 1.0);
 //! ```
 
+pub mod checks;
 pub mod decision;
 pub mod evidence;
 

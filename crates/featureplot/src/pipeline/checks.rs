@@ -1,0 +1,167 @@
+//! Checks of the sensor before any diagnosis: what in a record says the measurement itself
+//! is suspect (a clipped amplifier or converter, a sensor that delivers a few quantisation
+//! levels only). They warn; a constant record is refused ([`super::BearingDiagnosis::no_signal`]).
+//!
+//! ```
+//! use featureplot::pipeline::checks::{signal_warnings, SignalWarning};
+//!
+//! // A sine clipped at ±0.5: the flat tops are runs of samples at the extreme value.
+//! let x: Vec<f64> = (0..4_000)
+//!     .map(|k| (0.05 * k as f64).sin().clamp(-0.5, 0.5))
+//!     .collect();
+//! let w = signal_warnings(&x);
+//! assert!(matches!(w[0], SignalWarning::Clipping { level, .. } if level == 0.5));
+//! ```
+
+/// Something in the record that makes the measurement suspect.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SignalWarning {
+    /// Many samples, or runs of consecutive ones, sit at the record's extreme value: the
+    /// amplifier or the converter saturated, and the impacts a bearing fault makes are cut
+    /// off.
+    Clipping {
+        /// The extreme value (input units).
+        level: f64,
+        /// Samples at ± that value.
+        samples: usize,
+        /// The longest run of consecutive samples there.
+        longest_run: usize,
+    },
+    /// The record takes very few distinct values: a dead, disconnected or badly scaled
+    /// sensor (quantisation noise only).
+    FewLevels {
+        /// Distinct sample values.
+        levels: usize,
+    },
+}
+
+impl std::fmt::Display for SignalWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SignalWarning::Clipping {
+                level,
+                samples,
+                longest_run,
+            } => write!(
+                f,
+                "{samples} samples sit at the extreme value ±{level} (runs up to \
+                 {longest_run} samples): the sensor or converter clipped; impacts are cut off"
+            ),
+            SignalWarning::FewLevels { levels } => write!(
+                f,
+                "the record takes only {levels} distinct values: a dead, disconnected or \
+                 badly scaled sensor?"
+            ),
+        }
+    }
+}
+
+/// Fewest consecutive samples at the extreme value that count as a clipped stretch: an
+/// unclipped peak of a signal sampled at least twice per period of its highest frequency
+/// meets its maximum in one sample, two when the peak falls between them.
+pub const CLIPPING_RUN: usize = 3;
+
+/// Fewest samples at ± the extreme value that count as clipping without a run (a clipped
+/// ringing sampled a few times per period is cut for one or two samples at a time): an
+/// unclipped record of continuous values meets its extreme once, a finely quantised one a
+/// few times. Also at least one sample in 10⁴.
+pub const CLIPPING_SAMPLES: usize = 8;
+
+/// Fewer distinct values than this is a sensor delivering quantisation noise only (a 16-bit
+/// converter delivers ~65,000 levels; a working accelerometer's noise spans dozens).
+pub const FEW_LEVELS: usize = 16;
+
+/// The warnings about the record `signal` (empty for a sound measurement).
+pub fn signal_warnings(signal: &[f64]) -> Vec<SignalWarning> {
+    let mut out = Vec::new();
+    let mut values: Vec<u64> = signal
+        .iter()
+        .filter(|v| v.is_finite())
+        .map(|v| (v + 0.0).to_bits())
+        .collect();
+    values.sort_unstable();
+    values.dedup();
+    if signal.len() >= 4 * FEW_LEVELS && values.len() > 1 && values.len() < FEW_LEVELS {
+        // A few levels: the extremes are met often by quantisation, not clipping.
+        return vec![SignalWarning::FewLevels {
+            levels: values.len(),
+        }];
+    }
+    let peak = signal
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if peak > 0.0 {
+        let mut samples = 0;
+        let mut run = 0;
+        let mut longest = 0;
+        let mut runs = 0;
+        for v in signal {
+            if v.abs() == peak {
+                samples += 1;
+                run += 1;
+                if run == CLIPPING_RUN {
+                    runs += 1;
+                }
+                longest = longest.max(run);
+            } else {
+                run = 0;
+            }
+        }
+        if runs > 0 || samples >= CLIPPING_SAMPLES.max(signal.len() / 10_000) {
+            out.push(SignalWarning::Clipping {
+                level: peak,
+                samples,
+                longest_run: longest,
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sound_noise_gives_no_warning() {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let x: Vec<f64> = (0..10_000)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .collect();
+        assert!(signal_warnings(&x).is_empty());
+        // A sine sampled 8 times per period: its peaks are single samples.
+        let y: Vec<f64> = (0..10_000)
+            .map(|k| (std::f64::consts::FRAC_PI_4 * k as f64 + 0.3).sin())
+            .collect();
+        assert!(signal_warnings(&y).is_empty());
+    }
+
+    #[test]
+    fn clipping_and_few_levels() {
+        let x: Vec<f64> = (0..10_000)
+            .map(|k| 2.0 * (0.01 * k as f64).sin().clamp(-0.9, 0.9))
+            .collect();
+        match signal_warnings(&x).as_slice() {
+            [SignalWarning::Clipping {
+                level, longest_run, ..
+            }] => {
+                assert_eq!(*level, 1.8);
+                // arcsin(0.9) to π − arcsin(0.9) at 0.01 rad per sample: 90 samples.
+                assert!((88..=92).contains(longest_run), "{longest_run}");
+            }
+            w => panic!("{w:?}"),
+        }
+        let q: Vec<f64> = (0..1_000).map(|k| ((k * 7) % 5) as f64 - 2.0).collect();
+        assert_eq!(
+            signal_warnings(&q),
+            vec![SignalWarning::FewLevels { levels: 5 }]
+        );
+    }
+}

@@ -1,0 +1,366 @@
+//! The reader and signal checks end to end (issue #15's table): CSV dialects (separators,
+//! decimal commas, BOM, ragged rows, non-finite cells), .mat files that are not a
+//! recording, negative numbers reaching the range checks, dead and clipped sensors, and
+//! further watched frequencies that must not change the built-in indicators.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn machdiag(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("machdiag-inputs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name).display().to_string()
+}
+
+fn fixture(name: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// One-line error on stderr, exit code 2.
+fn assert_fails(args: &[&str], needle: &str) {
+    let (code, _, err) = machdiag(args);
+    assert_eq!(code, 2, "{args:?}: stderr {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: {err}");
+    assert!(
+        lines[0].starts_with("error: ") && lines[0].contains(needle),
+        "{args:?}: {err}"
+    );
+}
+
+fn json(stdout: &str) -> serde_json::Value {
+    serde_json::from_str(stdout).expect("valid JSON on stdout")
+}
+
+/// 2 s at 12 kHz: impulses every 1/BPFO of a 6205 at 30 Hz ringing at 2.5 kHz, in a
+/// deterministic broadband background; values rounded to 4 decimals (what a CSV holds).
+fn outer_race_like() -> Vec<f64> {
+    let fs: f64 = 12_000.0;
+    let bpfo = 3.5848 * 30.0;
+    let mut x: Vec<f64> = (0..24_000)
+        .map(|i| 0.05 * ((i as f64 * 1.618).sin() + (i as f64 * 0.731).cos()))
+        .collect();
+    let mut t0: f64 = 0.001;
+    while t0 < 2.0 {
+        let first = (t0 * fs).ceil() as usize;
+        for i in first..(first + 60).min(x.len()) {
+            let tau = i as f64 / fs - t0;
+            x[i] += (-tau * 1500.0).exp() * (2.0 * std::f64::consts::PI * 2500.0 * tau).sin();
+        }
+        t0 += 1.0 / bpfo;
+    }
+    x.iter().map(|v| (v * 1e4).round() / 1e4).collect()
+}
+
+const DIAG: [&str; 6] = ["--fs", "12000", "--rpm", "1800", "--bearing", "skf-6205"];
+
+fn diagnose_json(path: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["diagnose", path];
+    args.extend(DIAG);
+    args.extend(extra);
+    args.push("--json");
+    let (code, out, err) = machdiag(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    json(&out)
+}
+
+fn write_rows(name: &str, header: &str, rows: impl Iterator<Item = String>) -> String {
+    let path = temp(name);
+    let mut text = String::from(header);
+    for r in rows {
+        text.push_str(&r);
+        text.push('\n');
+    }
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn csv_dialects_give_the_same_diagnosis() {
+    let x = outer_race_like();
+    let dot = write_rows(
+        "dot.csv",
+        "t,a\n",
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| format!("{},{v}", i as f64 / 12_000.0)),
+    );
+    let reference = diagnose_json(&dot, &[]);
+    assert_eq!(reference["verdict"], "outer_race");
+    let comma = |v: f64| format!("{v}").replace('.', ",");
+    let variants = [
+        // A European spreadsheet: ';' between columns, decimal commas.
+        write_rows(
+            "semicolon.csv",
+            "t;a\n",
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| format!("{};{}", comma(i as f64 / 12_000.0), comma(*v))),
+        ),
+        write_rows(
+            "tab.tsv",
+            "t\ta\n",
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| format!("{}\t{v}", i as f64 / 12_000.0)),
+        ),
+        // Columns aligned by spaces, no header.
+        write_rows(
+            "spaces.txt",
+            "",
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| format!("  {:.6}   {v}", i as f64 / 12_000.0)),
+        ),
+        // A byte-order mark before the header.
+        write_rows(
+            "bom.csv",
+            "\u{feff}t,a\n",
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| format!("{},{v}", i as f64 / 12_000.0)),
+        ),
+    ];
+    for path in &variants {
+        let v = diagnose_json(path, &["--format", "csv"]);
+        assert_eq!(v["samples"], reference["samples"], "{path}");
+        assert_eq!(v["verdict"], reference["verdict"], "{path}");
+        assert_eq!(v["margin"], reference["margin"], "{path}");
+    }
+}
+
+#[test]
+fn malformed_csv_is_refused_with_the_line() {
+    let x = outer_race_like();
+    // Decimal commas in a comma-separated file: every row splits into two fields.
+    let bad = write_rows(
+        "decimal_commas.csv",
+        "a\n",
+        x.iter().map(|v| format!("{v}").replace('.', ",")),
+    );
+    let mut args = vec!["diagnose", bad.as_str()];
+    args.extend(DIAG);
+    assert_fails(&args, "decimal commas in a comma-separated file");
+    // One short row.
+    let short = write_rows(
+        "short_row.csv",
+        "t,a\n",
+        x.iter().enumerate().map(|(i, v)| {
+            if i == 499 {
+                "0.04".to_string()
+            } else {
+                format!("{},{v}", i as f64 / 12_000.0)
+            }
+        }),
+    );
+    let mut args = vec!["diagnose", short.as_str()];
+    args.extend(DIAG);
+    assert_fails(&args, "line 501: 1 field(s) where the first row has 2");
+    // A NaN cell is not a sample.
+    let nan = write_rows(
+        "nan.csv",
+        "a\n",
+        x.iter().enumerate().map(|(i, v)| {
+            if i == 7 {
+                "NaN".to_string()
+            } else {
+                format!("{v}")
+            }
+        }),
+    );
+    let mut args = vec!["diagnose", nan.as_str()];
+    args.extend(DIAG);
+    assert_fails(&args, "line 9, column a: 'NaN' is not a finite number");
+    // A header and nothing else.
+    let header_only = write_rows("header_only.csv", "t,a\n", std::iter::empty());
+    let mut args = vec!["diagnose", header_only.as_str()];
+    args.extend(DIAG);
+    assert_fails(&args, "holds no samples");
+}
+
+#[test]
+fn mat_files_that_are_not_a_recording() {
+    let cases = [
+        (fixture("matrix.mat"), "variable 'X' is a 20 × 20 array"),
+        (fixture("complex.mat"), "variable 'X' is complex"),
+        (fixture("struct_only.mat"), "holds no numeric array"),
+    ];
+    for (path, needle) in &cases {
+        let mut args = vec!["diagnose", path.as_str()];
+        args.extend(DIAG);
+        assert_fails(&args, needle);
+    }
+    // Truncated after the header, cut in the middle, and not a .mat file at all.
+    let whole = std::fs::read(fixture("two_vars.mat")).unwrap();
+    let header = temp("header.mat");
+    std::fs::write(&header, &whole[..128]).unwrap();
+    let half = temp("half.mat");
+    std::fs::write(&half, &whole[..whole.len() / 2]).unwrap();
+    let junk = temp("junk.mat");
+    std::fs::write(
+        &junk,
+        (0..300u32)
+            .map(|i| (i * 37 % 251) as u8)
+            .collect::<Vec<u8>>(),
+    )
+    .unwrap();
+    for (path, needle) in [
+        (&header, "holds no numeric array (truncated"),
+        (&half, "truncated"),
+        (&junk, "not a MATLAB v5/v7 .mat file"),
+    ] {
+        let mut args = vec!["diagnose", path.as_str()];
+        args.extend(DIAG);
+        assert_fails(&args, needle);
+    }
+}
+
+#[test]
+fn negative_numbers_reach_the_range_checks() {
+    let x = outer_race_like();
+    let path = write_rows("neg.csv", "a\n", x.iter().map(|v| format!("{v}")));
+    assert_fails(
+        &[
+            "diagnose",
+            &path,
+            "--fs",
+            "-12000",
+            "--rpm",
+            "1800",
+            "--bearing",
+            "skf-6205",
+        ],
+        "sampling rate must be positive and finite, got -12000 Hz",
+    );
+    assert_fails(
+        &[
+            "diagnose",
+            &path,
+            "--fs",
+            "12000",
+            "--rpm",
+            "-1800",
+            "--bearing",
+            "skf-6205",
+        ],
+        "the shaft speed must be positive, got -1800 rpm",
+    );
+    assert_fails(
+        &["simulate", "--speed-hz", "-30", "--quiet"],
+        "shaft speed (Hz) = -30",
+    );
+}
+
+#[test]
+fn dead_and_clipped_sensors() {
+    let constant = write_rows(
+        "constant.csv",
+        "a\n",
+        (0..24_000).map(|_| "1.0".to_string()),
+    );
+    let zeros = write_rows("zeros.csv", "a\n", (0..24_000).map(|_| "0".to_string()));
+    // Whatever the method or feature: no verdict for a constant signal.
+    for (path, extra) in [
+        (&constant, vec![]),
+        (&constant, vec!["--method", "feature-plot"]),
+        (&zeros, vec!["--method", "feature-plot", "--feature", "rms"]),
+    ] {
+        let v = diagnose_json(path, &extra);
+        assert_eq!(v["verdict"], "no_signal", "{path} {extra:?}");
+    }
+    assert_fails(
+        &["featureplot", &constant, "--fs", "12000", "--no-rectify"],
+        "no vibration: the signal is constant",
+    );
+    // Clipped at ±0.6: a warning on stderr, the diagnosis still runs.
+    let x = outer_race_like();
+    let clipped = write_rows(
+        "clipped.csv",
+        "a\n",
+        x.iter().map(|v| format!("{}", v.clamp(-0.6, 0.6))),
+    );
+    let mut args = vec!["diagnose", clipped.as_str()];
+    args.extend(DIAG);
+    let (code, out, err) = machdiag(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("verdict:"), "{out}");
+    assert!(
+        err.contains("warning:") && err.contains("extreme value ±0.6"),
+        "{err}"
+    );
+    // A sensor delivering five levels.
+    let levels = write_rows(
+        "levels.csv",
+        "a\n",
+        (0..24_000).map(|k| format!("{}", (k * 7 % 5) as f64 - 2.0)),
+    );
+    let v = {
+        let mut args = vec!["diagnose", levels.as_str()];
+        args.extend(DIAG);
+        args.push("--json");
+        let (code, out, err) = machdiag(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains("only 5 distinct values"), "{err}");
+        json(&out)
+    };
+    assert!(v["warnings"][0]
+        .as_str()
+        .unwrap()
+        .contains("only 5 distinct values"));
+}
+
+#[test]
+fn watched_frequencies_leave_the_built_in_indicators_alone() {
+    let x = outer_race_like();
+    let path = write_rows("watched.csv", "a\n", x.iter().map(|v| format!("{v}")));
+    let plain = diagnose_json(&path, &["--method", "feature-plot"]);
+    for extra in [["--frequency", "shaft=30"], ["--frequency", "mesh=420"]] {
+        let mut args = vec!["--method", "feature-plot"];
+        args.extend(extra);
+        let v = diagnose_json(&path, &args);
+        assert_eq!(v["verdict"], plain["verdict"], "{extra:?}");
+        assert_eq!(v["severity"], plain["severity"], "{extra:?}");
+        for fault in ["inner_race", "outer_race", "ball"] {
+            assert_eq!(
+                v["indicators"][fault], plain["indicators"][fault],
+                "{extra:?} {fault}"
+            );
+        }
+        let name = extra[1].split('=').next().unwrap();
+        assert!(v["indicators"][name]["value"].is_f64(), "{v}");
+    }
+    let mut args = vec!["diagnose", path.as_str()];
+    args.extend(DIAG);
+    args.extend(["--method", "feature-plot", "--frequency", "inner_race=300"]);
+    assert_fails(
+        &args,
+        "a watched frequency named 'inner_race' exists already",
+    );
+    let mut args = vec!["diagnose", path.as_str()];
+    args.extend(DIAG);
+    args.extend([
+        "--method",
+        "feature-plot",
+        "--frequency",
+        "a=100",
+        "--frequency",
+        "a=200",
+    ]);
+    assert_fails(&args, "named 'a' exists already");
+}
