@@ -364,3 +364,79 @@ fn watched_frequencies_leave_the_built_in_indicators_alone() {
     ]);
     assert_fails(&args, "named 'a' exists already");
 }
+
+#[test]
+fn impossible_operating_points_and_geometry_in_the_users_units() {
+    let out = temp("sim.csv");
+    // Refused before integrating (a 1e12 N load ran without end).
+    assert_fails(
+        &["simulate", "--load-n", "1e12", "--quiet", "--out", &out],
+        "radial load 1000000000000 N presses the most loaded ball at",
+    );
+    assert_fails(
+        &["simulate", "--speed-hz", "1e6", "--quiet", "--out", &out],
+        "gives a speed factor n·d_m",
+    );
+    // Fault lines above the output's Nyquist frequency: a warning, the run goes on.
+    let (code, _, err) = machdiag(&[
+        "simulate",
+        "--fault",
+        "inner",
+        "--speed-hz",
+        "300",
+        "--fs",
+        "4000",
+        "--duration-s",
+        "0.01",
+        "--quiet",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: BPFI 1622.6 Hz"), "{err}");
+    // Geometry errors in mm and degrees, as typed.
+    let x = outer_race_like();
+    let path = write_rows("geometry.csv", "a\n", x.iter().map(|v| format!("{v}")));
+    let base = [
+        "diagnose",
+        path.as_str(),
+        "--fs",
+        "12000",
+        "--rpm",
+        "1800",
+        "--balls",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["9", "--ball-diameter-mm", "40", "--pitch-diameter-mm", "39"]);
+    assert_fails(
+        &args,
+        "pitch diameter 39 mm is not larger than the ball diameter 40 mm",
+    );
+    let mut args = base.to_vec();
+    args.extend([
+        "9",
+        "--ball-diameter-mm",
+        "7.94",
+        "--pitch-diameter-mm",
+        "39",
+        "--contact-angle-deg",
+        "95",
+    ]);
+    assert_fails(&args, "contact angle 95°");
+    let mut args = base.to_vec();
+    args.extend([
+        "30",
+        "--ball-diameter-mm",
+        "7.94",
+        "--pitch-diameter-mm",
+        "39",
+    ]);
+    assert_fails(
+        &args,
+        "30 balls of 7.94 mm do not fit on a 39 mm pitch circle",
+    );
+    assert_fails(
+        &["simulate", "--clearance-mm", "5", "--quiet", "--out", &out],
+        "diametral clearance 5 mm",
+    );
+}

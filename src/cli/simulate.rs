@@ -145,6 +145,28 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             args.out.display()
         )));
     }
+    // Fault lines the output rate cannot hold are aliased: say so before the run.
+    // (Bad speeds and rates are reported by the run itself.)
+    let freqs = scenario
+        .geometry()
+        .and_then(|g| machdiag::bearing::FaultFrequencies::of(&g, scenario.speed_hz));
+    let nyquist = scenario.options.fs / 2.0;
+    if let Ok(freqs) = &freqs {
+        for f in &scenario.faults {
+            let (name, hz) = match f.site {
+                FaultSite::Inner => ("BPFI", freqs.bpfi_hz),
+                FaultSite::Outer => ("BPFO", freqs.bpfo_hz),
+                FaultSite::Ball => ("ball fault frequency", freqs.ball_fault_hz),
+            };
+            if 3.0 * hz > nyquist {
+                eprintln!(
+                    "warning: {name} {hz:.1} Hz: its 3rd harmonic is above the output's \
+                     Nyquist frequency {nyquist} Hz (--fs {}); the fault lines alias",
+                    scenario.options.fs
+                );
+            }
+        }
+    }
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {

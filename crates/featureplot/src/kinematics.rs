@@ -51,22 +51,33 @@ impl BearingKinematics {
             return bad(format!("{balls} balls (at least 3 are needed)"));
         }
         if !(ball_diameter_m > 0.0 && ball_diameter_m.is_finite()) {
-            return bad(format!("ball diameter {ball_diameter_m} m"));
+            return bad(format!(
+                "ball diameter {} (must be positive)",
+                mm(ball_diameter_m)
+            ));
         }
         if !(pitch_diameter_m > ball_diameter_m && pitch_diameter_m.is_finite()) {
             return bad(format!(
-                "pitch diameter {pitch_diameter_m} m is not larger than the ball diameter {ball_diameter_m} m"
+                "pitch diameter {} is not larger than the ball diameter {}",
+                mm(pitch_diameter_m),
+                mm(ball_diameter_m)
             ));
         }
         // Z balls of diameter d fit on a circle of diameter D when d ≤ D sin(π/Z).
         let max_ball = pitch_diameter_m * (std::f64::consts::PI / balls as f64).sin();
         if ball_diameter_m > max_ball {
             return bad(format!(
-                "{balls} balls of {ball_diameter_m} m do not fit on a {pitch_diameter_m} m pitch circle"
+                "{balls} balls of {} do not fit on a {} pitch circle (at most {})",
+                mm(ball_diameter_m),
+                mm(pitch_diameter_m),
+                mm(max_ball)
             ));
         }
         if contact_angle_rad.is_nan() || contact_angle_rad.abs() >= std::f64::consts::FRAC_PI_2 {
-            return bad(format!("contact angle {contact_angle_rad} rad"));
+            return bad(format!(
+                "contact angle {}° (|angle| < 90° is needed)",
+                short(contact_angle_rad.to_degrees())
+            ));
         }
         Ok(Self {
             balls,
@@ -215,4 +226,19 @@ impl FaultFrequencies {
     pub fn bpfo_harmonic(&self, k: u32) -> f64 {
         k as f64 * self.bpfo_hz
     }
+}
+
+/// A length in metres as millimetres, without the float noise of the conversion
+/// (0.00794 m → "7.94 mm"): error messages speak the units the user typed.
+pub(crate) fn mm(m: f64) -> String {
+    format!("{} mm", short(m * 1e3))
+}
+
+/// `x` rounded to nine significant digits, for messages.
+pub(crate) fn short(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(8 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
 }

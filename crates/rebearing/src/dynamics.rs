@@ -91,6 +91,56 @@ impl BearingModelConfig {
     }
 }
 
+/// The Hertz pressure at which bearing steel starts to deform permanently: ISO 76 defines
+/// a ball bearing's static load rating C₀ as the load giving 4200 MPa at the most loaded
+/// contact (a permanent deformation of 10⁻⁴ of the ball diameter). The model is elastic.
+pub const YIELD_CONTACT_PRESSURE_MPA: f64 = 4200.0;
+
+/// The highest speed factor n·d_m (rpm × pitch diameter in mm) ball bearings reach: grease
+/// lubrication allows a few 10⁵, oil 10⁶, hybrid bearings with jet or oil–air lubrication
+/// about 3·10⁶; 4·10⁶ is above any rolling bearing.
+pub const MAX_SPEED_FACTOR: f64 = 4e6;
+
+/// Refuses a load or a speed the model cannot describe (before any integration: the step
+/// size the contacts need falls as the load grows, so an absurd load makes a run endless).
+fn check_physical_limits(
+    geometry: &BearingGeometry,
+    config: &BearingModelConfig,
+) -> Result<(), BearingError> {
+    let rpm = config.shaft_hz * 60.0;
+    let ndm = rpm * geometry.pitch_diameter_m() * 1e3;
+    if ndm > MAX_SPEED_FACTOR {
+        return Err(BearingError::Overspeed {
+            shaft_hz: config.shaft_hz,
+            rpm,
+            ndm,
+            limit: MAX_SPEED_FACTOR,
+        });
+    }
+    if config.radial_load_n > 0.0 {
+        let dist = crate::radial_load_distribution(geometry, config.radial_load_n, 0.0)?;
+        let q = dist.max_load_n();
+        let (inner, outer) = crate::HertzContact::of_bearing(geometry)?;
+        let pressure = |c: &crate::HertzContact| {
+            let (a, b) = c.semi_axes(q);
+            if a > 0.0 && b > 0.0 {
+                1.5 * q / (std::f64::consts::PI * a * b)
+            } else {
+                0.0
+            }
+        };
+        let p_mpa = pressure(&inner).max(pressure(&outer)) * 1e-6;
+        if p_mpa > YIELD_CONTACT_PRESSURE_MPA {
+            return Err(BearingError::Overload {
+                load_n: config.radial_load_n,
+                pressure_mpa: p_mpa,
+                limit_mpa: YIELD_CONTACT_PRESSURE_MPA,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Mass of a steel ring between two diameters, as wide as the ball.
 fn ring_mass(g: &BearingGeometry, inner_d: f64, outer_d: f64) -> f64 {
     let area = std::f64::consts::PI / 4.0 * (outer_d * outer_d - inner_d.max(0.0).powi(2));
@@ -351,6 +401,7 @@ impl<T: TractionLaw> BearingModel<T> {
             true,
         )?;
         check("contact damping (s)", config.contact_damping_s, true)?;
+        check_physical_limits(&geometry, &config)?;
         for f in &config.faults {
             if let FaultLocation::Ball(k) = f.location {
                 if k >= geometry.balls() {

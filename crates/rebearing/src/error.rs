@@ -32,6 +32,37 @@ pub enum BearingError {
         /// Admissible range, in words.
         range: &'static str,
     },
+    /// A load beyond what the elastic contact model describes: the most loaded ball's
+    /// Hertz pressure exceeds the pressure at which bearing steel deforms permanently.
+    #[error(
+        "radial load {load_n} N presses the most loaded ball at {pressure_mpa:.0} MPa, beyond \
+         the {limit_mpa:.0} MPa at which bearing steel deforms permanently (ISO 76's static \
+         rating); the elastic contact model does not hold there"
+    )]
+    Overload {
+        /// The radial load (N).
+        load_n: f64,
+        /// The largest Hertz contact pressure (MPa).
+        pressure_mpa: f64,
+        /// The limit (MPa).
+        limit_mpa: f64,
+    },
+    /// A shaft speed beyond any ball bearing's: the speed factor n·d_m (rpm × mm) exceeds
+    /// what the fastest (hybrid, jet-lubricated) ball bearings reach.
+    #[error(
+        "shaft speed {shaft_hz} Hz ({rpm:.0} rpm) gives a speed factor n·d_m = {ndm:.3e} \
+         mm/min, beyond the {limit:.1e} that the fastest ball bearings reach"
+    )]
+    Overspeed {
+        /// The shaft speed (Hz).
+        shaft_hz: f64,
+        /// The same in rpm.
+        rpm: f64,
+        /// n·d_m (rpm × mm).
+        ndm: f64,
+        /// The limit (rpm × mm).
+        limit: f64,
+    },
     /// The time integration failed (step size underflow, blow-up, budget), with the time.
     #[error("simulation failed: {source}")]
     Integration {

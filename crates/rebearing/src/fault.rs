@@ -15,6 +15,7 @@
 use bondgraph_core::Scalar;
 
 use crate::error::BearingError;
+use crate::geometry::{mm, short};
 
 /// The bottom profile of a dent.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,17 +81,25 @@ impl Fault {
             && angle_rad.is_finite())
         {
             return bad(format!(
-                "fault {width_m} m wide, {depth_m} m deep at {angle_rad} rad"
+                "fault {} wide, {} deep at {}° (width and depth must be positive)",
+                mm(width_m),
+                mm(depth_m),
+                short(angle_rad.to_degrees())
             ));
         }
         let half_circumference = 0.5 * std::f64::consts::PI * surface_diameter_m;
         if width_m >= half_circumference {
-            return bad(format!("fault width {width_m} m exceeds half the surface circumference {half_circumference} m"));
+            return bad(format!(
+                "fault width {} exceeds half the surface circumference {}",
+                mm(width_m),
+                mm(half_circumference)
+            ));
         }
         if depth_m >= 0.5 * ball_diameter_m {
             return bad(format!(
-                "fault depth {depth_m} m is not less than the ball radius {} m",
-                0.5 * ball_diameter_m
+                "fault depth {} is not less than the ball radius {}",
+                mm(depth_m),
+                mm(0.5 * ball_diameter_m)
             ));
         }
         if let FaultShape::Ramped { ramp } = shape {

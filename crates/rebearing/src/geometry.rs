@@ -122,7 +122,7 @@ impl BearingGeometry {
         ];
         for (name, v) in sizes {
             if !(v > 0.0 && v.is_finite()) {
-                return bad(format!("{name} {v} m"));
+                return bad(format!("{name} {} (must be positive)", mm(v)));
             }
         }
         if self.balls < 3 {
@@ -130,8 +130,10 @@ impl BearingGeometry {
         }
         if d > self.pitch_diameter_m * (std::f64::consts::PI / self.balls as f64).sin() {
             return bad(format!(
-                "{} balls of {d} m do not fit on a {} m pitch circle",
-                self.balls, self.pitch_diameter_m
+                "{} balls of {} do not fit on a {} pitch circle",
+                self.balls,
+                mm(d),
+                mm(self.pitch_diameter_m)
             ));
         }
         if !(self.inner_raceway_diameter_m < self.pitch_diameter_m
@@ -145,16 +147,18 @@ impl BearingGeometry {
         ] {
             if r <= d / 2.0 {
                 return bad(format!(
-                    "{name} groove radius {r} m is not larger than the ball radius {} m",
-                    d / 2.0
+                    "{name} groove radius {} is not larger than the ball radius {}",
+                    mm(r),
+                    mm(d / 2.0)
                 ));
             }
         }
         // A clearance or preload larger than the ball itself is not a bearing.
         if self.diametral_clearance_m().abs() >= d / 2.0 {
             return bad(format!(
-                "diametral clearance {} m",
-                self.diametral_clearance_m()
+                "diametral clearance {} (|clearance| < the ball radius {} is needed)",
+                mm(self.diametral_clearance_m()),
+                mm(d / 2.0)
             ));
         }
         Ok(())
@@ -238,8 +242,9 @@ impl BearingGeometry {
         if !fits {
             return Err(BearingError::InvalidGeometry {
                 reason: format!(
-                    "{balls} balls of {} m do not fit on a {} m pitch circle",
-                    self.ball_diameter_m, self.pitch_diameter_m
+                    "{balls} balls of {} do not fit on a {} pitch circle",
+                    mm(self.ball_diameter_m),
+                    mm(self.pitch_diameter_m)
                 ),
             });
         }
@@ -290,4 +295,19 @@ impl BearingGeometry {
     pub fn ball_mass_kg(&self) -> f64 {
         self.material.density_kg_m3 * std::f64::consts::PI / 6.0 * self.ball_diameter_m.powi(3)
     }
+}
+
+/// A length in metres as millimetres, without the float noise of the conversion
+/// (0.00794 m → "7.94 mm"): error messages speak the units the user typed.
+pub(crate) fn mm(m: f64) -> String {
+    format!("{} mm", short(m * 1e3))
+}
+
+/// `x` rounded to nine significant digits, for messages.
+pub(crate) fn short(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(8 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
 }

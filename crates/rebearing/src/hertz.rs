@@ -21,7 +21,7 @@
 //! b = b*(3Q/(E'Σρ))^{1/3} with a* = (2κ²ℰ/π)^{1/3}, b* = (2ℰ/(πκ))^{1/3}.
 
 use crate::error::BearingError;
-use crate::geometry::{BearingGeometry, Material};
+use crate::geometry::{mm, short, BearingGeometry, Material};
 
 /// Complete elliptic integrals of the first and second kind, 𝒦(e) and ℰ(e), of modulus
 /// `e` ∈ [0, 1), by the arithmetic–geometric mean.
@@ -150,15 +150,16 @@ impl HertzContact {
         ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(BearingError::InvalidGeometry {
-                    reason: format!("{name} {v} m"),
+                    reason: format!("{name} {} (must be positive)", mm(v)),
                 });
             }
         }
         if groove_m <= ball_m / 2.0 {
             return Err(BearingError::InvalidGeometry {
                 reason: format!(
-                    "groove radius {groove_m} m is not larger than the ball radius {} m",
-                    ball_m / 2.0
+                    "groove radius {} is not larger than the ball radius {}",
+                    mm(groove_m),
+                    mm(ball_m / 2.0)
                 ),
             });
         }
@@ -169,7 +170,12 @@ impl HertzContact {
         let sum = 4.0 / ball_m + rho_race - 1.0 / groove_m;
         if sum.is_nan() || sum <= 0.0 {
             return Err(BearingError::InvalidGeometry {
-                reason: format!("curvature sum {sum} 1/m: groove radius {groove_m} m too tight for a {ball_m} m ball"),
+                reason: format!(
+                    "curvature sum {} 1/mm: groove radius {} too tight for a {} ball",
+                    short(sum * 1e-3),
+                    mm(groove_m),
+                    mm(ball_m)
+                ),
             });
         }
         let f = (rho_race + 1.0 / groove_m) / sum;

@@ -127,3 +127,43 @@ fn bad_geometry_and_loads_are_typed_errors() {
     ));
     assert!(radial_load_distribution(&BearingGeometry::mb_er16k(), f64::NAN, 0.0).is_err());
 }
+
+#[test]
+fn loads_and_speeds_beyond_a_bearing_are_refused() {
+    use rebearing::{BearingError, BearingModel, BearingModelConfig};
+    let g = BearingGeometry::skf_6205();
+    let model = |load_n: f64, shaft_hz: f64| {
+        let mut c = BearingModelConfig::table_1(&g);
+        c.radial_load_n = load_n;
+        c.shaft_hz = shaft_hz;
+        BearingModel::new(g, c)
+    };
+    // The load at which the most loaded contact reaches 4200 MPa (ISO 76's definition of
+    // the static load rating C0, which assumes the most loaded ball carries 5 F / Z).
+    let (mut lo, mut hi) = (1_000.0, 50_000.0);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        match model(mid, 30.0) {
+            Ok(_) => lo = mid,
+            Err(BearingError::Overload { .. }) => hi = mid,
+            Err(e) => panic!("{e}"),
+        }
+    }
+    let ball_load = radial_load_distribution(&g, lo, 0.0).unwrap().max_load_n();
+    // SKF's catalogue gives C0 = 7.8 kN for the 6205: 5 × 7800 / 9 = 4333 N on that ball.
+    let iso = 5.0 * 7_800.0 / 9.0;
+    assert!(
+        (ball_load / iso - 1.0).abs() < 0.05,
+        "yield at {lo:.0} N radial, {ball_load:.0} N on the ball vs {iso:.0} N"
+    );
+    assert!(matches!(
+        model(1e12, 30.0),
+        Err(BearingError::Overload { pressure_mpa, .. }) if pressure_mpa > 1e6
+    ));
+    // n·d_m: 30 Hz on a 39 mm pitch circle is 7e4 mm/min; 1e6 Hz is 2.4e9.
+    assert!(model(110.0, 1_500.0).is_ok());
+    assert!(matches!(
+        model(110.0, 1e6),
+        Err(BearingError::Overspeed { ndm, .. }) if (ndm / 2.3424e9 - 1.0).abs() < 1e-3
+    ));
+}
