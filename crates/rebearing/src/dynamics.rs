@@ -118,8 +118,12 @@ fn check_physical_limits(
         });
     }
     if config.radial_load_n > 0.0 {
-        let dist = crate::radial_load_distribution(geometry, config.radial_load_n, 0.0)?;
-        let q = dist.max_load_n();
+        // The most loaded ball's share (model studies with one or two balls: all of it).
+        let q = if geometry.balls() >= 3 {
+            crate::radial_load_distribution(geometry, config.radial_load_n, 0.0)?.max_load_n()
+        } else {
+            config.radial_load_n
+        };
         let (inner, outer) = crate::HertzContact::of_bearing(geometry)?;
         let pressure = |c: &crate::HertzContact| {
             let (a, b) = c.semi_axes(q);
