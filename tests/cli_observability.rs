@@ -57,6 +57,36 @@ fn bad_names_and_steps_give_one_line_and_exit_code_2() {
         ),
         (vec!["observability", "--step-s", "5"], "--step-s"),
         (vec!["observability", "--tolerance", "0"], "rank tolerance"),
+        // Runaway requests end at once (1e-9 s steps ran without end).
+        (
+            vec!["observability", "--step-s", "1e-9"],
+            "asks for 1.200e9 analysis times; at most 2e4",
+        ),
+        (
+            vec!["observability", "--duration-s", "1e9", "--step-s", "1e6"],
+            "at most 1000 s",
+        ),
+        // Repeated names and nothing left to analyse.
+        (
+            vec!["observability", "--params", "R_r,R_r"],
+            "parameter 'R_r' is listed twice",
+        ),
+        (
+            vec!["observability", "--sensors", "i1,i1"],
+            "sensor 'i1' is listed twice",
+        ),
+        (
+            vec![
+                "observability",
+                "--exclude",
+                "phi_s_alpha,phi_s_beta,phi_r_alpha,phi_r_beta,p,theta",
+            ],
+            "nothing to analyse",
+        ),
+        (
+            vec!["observability", "--sensors", ","],
+            "at least one sensor",
+        ),
     ] {
         let (code, _, err) = machdiag(&args);
         assert_eq!(code, 2, "{args:?}: {err}");

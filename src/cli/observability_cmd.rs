@@ -42,17 +42,29 @@ pub struct ObservabilityArgs {
     pub json: bool,
 }
 
+/// The indices of a comma-separated list of names; an unknown or repeated name is an error.
 fn lookup(list: &str, names: &[String], what: &str) -> Result<Vec<usize>, CliError> {
-    list.split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .map(|s| {
-            names.iter().position(|n| n == s).ok_or_else(|| {
-                CliError::Usage(format!("unknown {what} '{s}' ({})", names.join(", ")))
-            })
-        })
-        .collect()
+    let mut out: Vec<usize> = Vec::new();
+    for s in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let i = names.iter().position(|n| n == s).ok_or_else(|| {
+            CliError::Usage(format!("unknown {what} '{s}' ({})", names.join(", ")))
+        })?;
+        if out.contains(&i) {
+            return Err(CliError::Usage(format!("{what} '{s}' is listed twice")));
+        }
+        out.push(i);
+    }
+    Ok(out)
 }
+
+/// The most analysis times one run takes (--duration-s / --step-s): each needs the
+/// observability matrix's complex-step derivatives and an SVD, about a millisecond
+/// (10⁴ times: 12 s on one core).
+const MAX_ANALYSIS_TIMES: f64 = 20_000.0;
+
+/// The longest start-up simulated (s): the Table 8 motor reaches its steady state within
+/// 1 s; 1000 s take about 20 s to simulate.
+const MAX_DURATION_S: f64 = 1_000.0;
 
 fn obs(e: ObservabilityError) -> CliError {
     CliError::Usage(e.to_string())
@@ -69,6 +81,29 @@ pub fn run(args: ObservabilityArgs) -> Result<(), CliError> {
             "need 0 < --step-s ≤ --duration-s, got {} and {}",
             args.step_s, args.duration_s
         )));
+    }
+    if args.duration_s > MAX_DURATION_S {
+        return Err(CliError::Usage(format!(
+            "--duration-s {} s: at most {MAX_DURATION_S} s (the start-up is over within 1 s)",
+            args.duration_s
+        )));
+    }
+    let times = args.duration_s / args.step_s;
+    if !(times <= MAX_ANALYSIS_TIMES) {
+        return Err(CliError::Usage(format!(
+            "--duration-s {} / --step-s {} asks for {times:.3e} analysis times; at most {MAX_ANALYSIS_TIMES:.0e} (a longer --step-s)",
+            args.duration_s, args.step_s
+        )));
+    }
+    if outputs.is_empty() {
+        return Err(CliError::Usage(
+            "--sensors: give at least one sensor".into(),
+        ));
+    }
+    if excluded.len() == model.state_names().len() && params.is_empty() {
+        return Err(CliError::Usage(
+            "nothing to analyse: every state is excluded and no parameter is identified".into(),
+        ));
     }
     let p = model.default_params();
     let trajectory = Trajectory::simulate(
