@@ -89,7 +89,7 @@ pub fn run(args: ObservabilityArgs) -> Result<(), CliError> {
         )));
     }
     let times = args.duration_s / args.step_s;
-    if !(times <= MAX_ANALYSIS_TIMES) {
+    if times.is_nan() || times > MAX_ANALYSIS_TIMES {
         return Err(CliError::Usage(format!(
             "--duration-s {} / --step-s {} asks for {times:.3e} analysis times; at most {MAX_ANALYSIS_TIMES:.0e} (a longer --step-s)",
             args.duration_s, args.step_s
