@@ -40,6 +40,16 @@ pub struct EkfArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The longest substep of the prediction between two rows (s): the Table 8 motor's
+/// electrical dynamics (supply at 60 Hz, transient time constants of a few ms) want RK4
+/// steps of at most 0.1 ms; a 4 ms sampling interval or a gap gets as many substeps as that
+/// needs, a 10 kHz record one.
+const MAX_SUBSTEP_S: f64 = 1e-4;
+
+/// A mean NIS this many times the number of measured channels is divergence (or noise
+/// levels far below the data's): a consistent filter's mean NIS is about that number.
+const DIVERGED_NIS_RATIO: f64 = 100.0;
+
 fn parse_pair(s: &str) -> Result<(String, f64), String> {
     let (n, v) = s
         .split_once('=')
@@ -91,6 +101,51 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
             })
         })
         .collect::<Result<_, _>>()?;
+    for (k, &j) in params.iter().enumerate() {
+        if params[..k].contains(&j) {
+            return Err(CliError::Usage(format!(
+                "parameter '{}' is listed twice in --params",
+                names[j]
+            )));
+        }
+    }
+    for (n, v) in &args.initial {
+        let Some(j) = names.iter().position(|x| x == n) else {
+            return Err(CliError::Usage(format!(
+                "--initial {n}: unknown parameter ({})",
+                names.join(", ")
+            )));
+        };
+        if !params.contains(&j) {
+            return Err(CliError::Usage(format!(
+                "--initial {n}={v}: {n} is not estimated; add it to --params"
+            )));
+        }
+        if !v.is_finite() {
+            return Err(CliError::Usage(format!(
+                "--initial {n}={v}: not a finite value"
+            )));
+        }
+    }
+    for (n, v) in &args.noise {
+        if !(*v > 0.0 && v.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "--noise {n}={v}: a standard deviation must be positive"
+            )));
+        }
+    }
+    if !(args.param_walk >= 0.0 && args.param_walk.is_finite()) {
+        return Err(CliError::Usage(format!(
+            "--param-walk {}: the random-walk intensity must be ≥ 0",
+            args.param_walk
+        )));
+    }
+    if !args.speed.is_finite() {
+        return Err(CliError::Usage(format!(
+            "--speed {}: not a finite speed",
+            args.speed
+        )));
+    }
     let mut rows: Vec<(f64, Vec<Option<f64>>)> = Vec::new();
     for (k, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
@@ -109,7 +164,33 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
         for &(c, o) in &channels {
             y[o] = parse(c)?;
         }
+        if !t.is_finite() {
+            return Err(CliError::Usage(format!(
+                "line {}: time {t} is not finite",
+                k + 2
+            )));
+        }
+        if let Some(&(prev, _)) = rows.last() {
+            if t < prev {
+                return Err(CliError::Usage(format!(
+                    "line {}: time {t} s is before the previous row's {prev} s (rows must be in time order)",
+                    k + 2
+                )));
+            }
+        }
+        if y.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "line {}: a measurement is not finite",
+                k + 2
+            )));
+        }
         rows.push((t, y));
+    }
+    if rows.is_empty() {
+        return Err(CliError::Usage(format!(
+            "{} has a header but no measurement rows",
+            args.file.display()
+        )));
     }
     let p_full = lumped.default_params();
     let aug = Augmented::new(lumped, &params).map_err(|e| CliError::Usage(e.to_string()))?;
@@ -157,7 +238,9 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
         DMatrix::from_diagonal(&DVector::from_row_slice(&r)),
     )
     .map_err(|e| CliError::Usage(e.to_string()))?
-    .with_propagation(Propagation::FrozenJacobian { substeps: 1 })
+    .with_propagation(Propagation::FrozenJacobianMaxStep {
+        max_step_s: MAX_SUBSTEP_S,
+    })
     .map_err(|e| CliError::Usage(e.to_string()))?;
     let mut csv = String::from("t");
     for n in aug.state_names() {
@@ -179,6 +262,16 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
         write_file(path, &csv)?;
     }
     let state = f.state();
+    let measured: usize = rows.iter().map(|(_, y)| y.iter().flatten().count()).sum();
+    let mean_nis = nis_sum / rows.len() as f64;
+    let expected = measured as f64 / rows.len() as f64;
+    if !mean_nis.is_finite() || mean_nis > DIVERGED_NIS_RATIO * expected.max(1.0) {
+        return Err(CliError::Usage(format!(
+            "the filter diverged: mean NIS {mean_nis:.3e} where a consistent filter gives about \
+             {expected:.1} (the measured channels per row); check --noise, --initial, --speed \
+             and the time column"
+        )));
+    }
     let summary = json!({
         "schema": "machdiag.ekf/1",
         "samples": rows.len(),
@@ -189,7 +282,7 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
             "name": names[j], "estimate": state[6 + k],
             "standard_deviation": f.covariance()[(6 + k, 6 + k)].sqrt(),
         })).collect::<Vec<_>>(),
-        "mean_nis": nis_sum / rows.len().max(1) as f64,
+        "mean_nis": mean_nis,
     });
     say!(
         "{}",

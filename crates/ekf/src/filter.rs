@@ -38,6 +38,13 @@ pub enum Propagation {
         /// Substeps per measurement interval.
         substeps: usize,
     },
+    /// As [`Propagation::FrozenJacobian`], with as many substeps in each interval as keep
+    /// them at most `max_step_s` long: irregular sampling, gaps and coarse rates keep the
+    /// integration step the dynamics need.
+    FrozenJacobianMaxStep {
+        /// The longest substep (s).
+        max_step_s: f64,
+    },
 }
 
 impl Default for Propagation {
@@ -45,6 +52,10 @@ impl Default for Propagation {
         Self::Rk4 { substeps: 1 }
     }
 }
+
+/// The most substeps [`Propagation::FrozenJacobianMaxStep`] takes across one interval (a
+/// gap of 10⁷ longest substeps is a wrong time column, not a pause).
+pub const MAX_SUBSTEPS_PER_INTERVAL: f64 = 1e7;
 
 /// Dynamic process noise Q_ii = ε̄^{γ_i} Q0_ii.
 #[derive(Debug, Clone, PartialEq)]
@@ -236,6 +247,16 @@ impl<'a, Sys: System> ContinuousDiscreteEkf<'a, Sys> {
     pub fn with_propagation(mut self, propagation: Propagation) -> Result<Self, EkfError> {
         let s = match propagation {
             Propagation::Rk4 { substeps } | Propagation::FrozenJacobian { substeps } => substeps,
+            Propagation::FrozenJacobianMaxStep { max_step_s } => {
+                if !(max_step_s > 0.0 && max_step_s.is_finite()) {
+                    return Err(EkfError::InvalidSetting {
+                        name: "longest substep (s)",
+                        value: max_step_s,
+                        range: "(0, ∞)",
+                    });
+                }
+                1
+            }
         };
         if s == 0 {
             return Err(EkfError::InvalidSetting {
@@ -355,6 +376,17 @@ impl<'a, Sys: System> ContinuousDiscreteEkf<'a, Sys> {
         let (substeps, frozen) = match self.propagation {
             Propagation::Rk4 { substeps } => (substeps, false),
             Propagation::FrozenJacobian { substeps } => (substeps, true),
+            Propagation::FrozenJacobianMaxStep { max_step_s } => {
+                let n = ((t_to - self.t) / max_step_s).ceil();
+                if n > MAX_SUBSTEPS_PER_INTERVAL {
+                    return Err(EkfError::InvalidSetting {
+                        name: "measurement interval (s)",
+                        value: t_to - self.t,
+                        range: "at most 1e7 longest substeps",
+                    });
+                }
+                ((n as usize).max(1), true)
+            }
         };
         let h = (t_to - self.t) / substeps as f64;
         let mut st = std::mem::take(&mut self.stages);
