@@ -165,7 +165,18 @@ const PASSBAND_FRACTION: f64 = 0.8;
 
 /// The anti-alias low-pass FIR for decimation by `factor`: a Kaiser-windowed sinc with
 /// cutoff midway between 0.8 and 1.0 of the new Nyquist frequency, odd length, unit DC gain.
-pub fn decimation_filter(factor: usize) -> Vec<f64> {
+///
+/// # Errors
+///
+/// [`FeatureError::InvalidSetting`] for a factor of 0.
+pub fn decimation_filter(factor: usize) -> Result<Vec<f64>, FeatureError> {
+    if factor == 0 {
+        return Err(FeatureError::InvalidSetting {
+            name: "decimation factor",
+            value: 0.0,
+            range: "[1, ∞)",
+        });
+    }
     let new_nyquist = 0.5 / factor as f64; // cycles/sample of the input
     let pass = PASSBAND_FRACTION * new_nyquist;
     let stop = new_nyquist;
@@ -194,7 +205,7 @@ pub fn decimation_filter(factor: usize) -> Vec<f64> {
         .collect();
     let dc: f64 = h.iter().sum();
     h.iter_mut().for_each(|v| *v /= dc);
-    h
+    Ok(h)
 }
 
 /// Modified Bessel function of the first kind, order 0 (power series; converges fast for
@@ -237,7 +248,7 @@ pub fn decimate(signal: &[f64], factor: usize) -> Result<Vec<f64>, FeatureError>
     if factor == 1 {
         return Ok(signal.to_vec());
     }
-    let h = decimation_filter(factor);
+    let h = decimation_filter(factor)?;
     let half = h.len() / 2;
     let len = signal.len() as isize;
     // Even (mirror) extension without repeating the edge sample.

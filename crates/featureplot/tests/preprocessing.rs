@@ -17,8 +17,13 @@ fn response(h: &[f64], f: f64) -> f64 {
 
 #[test]
 fn decimation_filter_meets_its_specification() {
+    // Factor 0 is a typed error, not a NaN filter.
+    assert!(matches!(
+        decimation_filter(0),
+        Err(featureplot::FeatureError::InvalidSetting { .. })
+    ));
     for factor in [2, 4, 5] {
-        let h = decimation_filter(factor);
+        let h = decimation_filter(factor).unwrap();
         assert_eq!(h.len() % 2, 1);
         // Linear phase: symmetric taps.
         for k in 0..h.len() / 2 {

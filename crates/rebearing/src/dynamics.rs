@@ -946,6 +946,32 @@ impl<T: TractionLaw> BearingModel<T> {
     }
 }
 
+impl<T: TractionLaw> BearingModel<T> {
+    /// Checks a state, parameter and (when given) output vector's lengths against the
+    /// model's (the public functions outside the `System` contract return this error
+    /// instead of panicking on a slice index).
+    pub(crate) fn check_lengths(
+        &self,
+        x: &[f64],
+        p: &[f64],
+        y: Option<usize>,
+    ) -> Result<(), BearingError> {
+        let check = |expected: usize, found: usize| {
+            if expected == found {
+                Ok(())
+            } else {
+                Err(BearingError::StateLength { expected, found })
+            }
+        };
+        check(self.n_states(), x.len())?;
+        check(self.n_params(), p.len())?;
+        if let Some(n) = y {
+            check(self.n_outputs(), n)?;
+        }
+        Ok(())
+    }
+}
+
 impl<T: TractionLaw> System for BearingModel<T> {
     fn n_states(&self) -> usize {
         9 + 6 * self.balls()

@@ -19,6 +19,7 @@ use bondgraph_core::System;
 use num_complex::Complex64;
 
 use crate::dynamics::{BearingModel, G};
+use crate::error::BearingError;
 use crate::traction::TractionLaw;
 
 /// Stored energy of a state (J).
@@ -67,7 +68,12 @@ impl PowerFlows {
 
 impl<T: TractionLaw> BearingModel<T> {
     /// The stored energy of state `x` with parameters `p` = [load (N), speed (Hz)].
-    pub fn stored_energy(&self, x: &[f64], p: &[f64]) -> StoredEnergy {
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::StateLength`] for a state or parameter vector of the wrong length.
+    pub fn stored_energy(&self, x: &[f64], p: &[f64]) -> Result<StoredEnergy, BearingError> {
+        self.check_lengths(x, p, None)?;
         let g = if self.config().gravity { G } else { 0.0 };
         let (mb, jb) = self.ball_mass_and_inertia();
         let cfg = self.config();
@@ -97,11 +103,16 @@ impl<T: TractionLaw> BearingModel<T> {
                 }
             }
         }
-        e
+        Ok(e)
     }
 
     /// The power flows at state `x` with parameters `p`.
-    pub fn power_flows(&self, x: &[f64], p: &[f64]) -> PowerFlows {
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::StateLength`] for a state or parameter vector of the wrong length.
+    pub fn power_flows(&self, x: &[f64], p: &[f64]) -> Result<PowerFlows, BearingError> {
+        self.check_lengths(x, p, None)?;
         let cfg = self.config();
         let o = self.outer_index();
         let ri = self.geometry().inner_raceway_diameter_m() / 2.0;
@@ -156,7 +167,7 @@ impl<T: TractionLaw> BearingModel<T> {
             flows.slip_w += c.traction_inner * c.slip_inner + c.traction_outer * c.slip_outer;
             flows.drive_w -= wi * ri * c.traction_inner;
         }
-        flows
+        Ok(flows)
     }
 
     fn shaft_rad_s_of(&self, p: &[f64]) -> f64 {
@@ -182,9 +193,9 @@ mod tests {
             let b = BearingModel::<crate::BoundaryLubrication>::ball_index(k);
             x[b + 3..b + 6].fill(0.0);
         }
-        let e = m.stored_energy(&x, &[0.0, 0.0]);
+        let e = m.stored_energy(&x, &[0.0, 0.0]).unwrap();
         // (rounding leaves deflections of ~1e-19 m on the pitch circle)
         assert!(e.total_j().abs() < 1e-25, "{e:?}");
-        assert!(m.power_flows(&x, &[0.0, 0.0]).net_w().abs() < 1e-20);
+        assert!(m.power_flows(&x, &[0.0, 0.0]).unwrap().net_w().abs() < 1e-20);
     }
 }

@@ -174,8 +174,11 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     let grid = SampleGrid::uniform(t0, options.fs, n).map_err(integration)?;
     let t_end = t0 + (n - 1) as f64 / options.fs;
     // The samples' outputs by the vectorised evaluation, like the right-hand side.
-    let mut rec = OutputRecorder::with_output(model, &p, n, |m, _t, x, p, y| m.output_f64(x, p, y))
-        .map_err(integration)?;
+    let mut rec = OutputRecorder::with_output(model, &p, n, |m, _t, x, p, y| {
+        // The recorder hands the model's own state, parameter and output lengths.
+        let _ = m.output_f64(x, p, y);
+    })
+    .map_err(integration)?;
     let mut stats = Stats::default();
     let mut run = |x: &mut Vec<f64>,
                    from: f64,

@@ -121,9 +121,19 @@ impl<T: TractionLaw> BearingModel<T> {
 
     /// `System::output` for `f64` states by the same vectorised evaluation: housing
     /// acceleration (vertical, horizontal), displacement (vertical, horizontal), then per
-    /// ball the inner and outer normal loads and deflections. `y` must have `n_outputs`
-    /// entries.
-    pub fn output_f64(&self, x: &[f64], p: &[f64], y: &mut [f64]) {
+    /// ball the inner and outer normal loads and deflections into `y`.
+    ///
+    /// # Errors
+    ///
+    /// [`crate::BearingError::StateLength`] unless `x`, `p` and `y` have `n_states`,
+    /// `n_params` and `n_outputs` entries.
+    pub fn output_f64(
+        &self,
+        x: &[f64],
+        p: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), crate::BearingError> {
+        self.check_lengths(x, p, Some(y.len()))?;
         let mut dx: smallvec::SmallVec<[f64; 96]> = smallvec::smallvec![0.0; x.len()];
         let acceleration = self.arch().dispatch(RhsLanes {
             model: self,
@@ -133,6 +143,7 @@ impl<T: TractionLaw> BearingModel<T> {
             contacts: Some(&mut y[4..]),
         });
         self.housing_outputs(x, acceleration, y);
+        Ok(())
     }
 
     #[inline(always)]

@@ -98,12 +98,12 @@ fn energy_balance(m: &BearingModel, t_end: f64) -> (f64, f64, f64) {
     let n = m.n_states();
     let mut ode = FnOde::new(n + 2, |t, x: &[f64], dx: &mut [f64]| {
         m.rhs(t, &x[..n], &p, &mut dx[..n]);
-        let flows = m.power_flows(&x[..n], &p);
+        let flows = m.power_flows(&x[..n], &p).unwrap();
         dx[n] = flows.net_w();
         dx[n + 1] = flows.drive_w;
     });
     let mut x = m.rolling_start().unwrap();
-    let e0 = m.stored_energy(&x, &p).total_j();
+    let e0 = m.stored_energy(&x, &p).unwrap().total_j();
     x.extend_from_slice(&[0.0, 0.0]);
     let mut atol = m.absolute_tolerances(1e-2);
     atol.extend_from_slice(&[1e-14, 1e-14]);
@@ -115,7 +115,7 @@ fn energy_balance(m: &BearingModel, t_end: f64) -> (f64, f64, f64) {
     Dopri5::new(options)
         .integrate(&mut ode, 0.0, &mut x, t_end, &SampleGrid::None, &mut ())
         .unwrap();
-    let e1 = m.stored_energy(&x[..n], &p).total_j();
+    let e1 = m.stored_energy(&x[..n], &p).unwrap().total_j();
     (e1 - e0, x[n], x[n + 1])
 }
 
@@ -152,4 +152,24 @@ fn energy_balance_with_an_outer_race_fault_counts_the_fault_geometry_work() {
         (stored - net).abs() <= 1e-6 * drive.abs().max(stored.abs()),
         "ΔE = {stored:e} J, ∫(P_in − P_loss) = {net:e} J, drive {drive:e} J"
     );
+}
+
+#[test]
+fn energy_and_outputs_refuse_vectors_of_the_wrong_length() {
+    use rebearing::{BearingError, BearingGeometry, BearingModel, BearingModelConfig};
+    let g = BearingGeometry::mb_er16k();
+    let m = BearingModel::new(g, BearingModelConfig::table_1(&g)).unwrap();
+    let x = m.rolling_start().unwrap();
+    let p = [110.0, 35.0];
+    let short = &x[..x.len() - 1];
+    let wrong = |r: Result<(), BearingError>| {
+        assert!(matches!(r, Err(BearingError::StateLength { .. })), "{r:?}")
+    };
+    wrong(m.stored_energy(short, &p).map(|_| ()));
+    wrong(m.power_flows(short, &p).map(|_| ()));
+    wrong(m.stored_energy(&x, &p[..1]).map(|_| ()));
+    let mut y = vec![0.0; 3];
+    wrong(m.output_f64(&x, &p, &mut y));
+    let mut y = vec![0.0; 4 + 4 * 9];
+    assert!(m.output_f64(&x, &p, &mut y).is_ok());
 }

@@ -118,7 +118,7 @@ fn compare<T: TractionLaw>(m: &BearingModel<T>, x: &[f64]) -> Result<(), TestCas
     // largest contact force and deflections against the largest deflection.
     let y_ref = m.output_vec(0.0, x, &p).unwrap();
     let mut y = vec![f64::NAN; m.n_outputs()];
-    m.output_f64(x, &p, &mut y);
+    m.output_f64(x, &p, &mut y).unwrap();
     let reach = m.geometry().outer_raceway_diameter_m();
     for j in 0..m.n_outputs() {
         let tolerance = match j {
