@@ -37,8 +37,26 @@ pub enum ParameterChange {
 
 /// The parameters of the truth model at time `t`, from the nominal `p0` and `changes`
 /// (applied in order).
-pub fn parameters_at(p0: &[f64], changes: &[ParameterChange], t: f64) -> Vec<f64> {
+///
+/// # Errors
+///
+/// [`EkfError::DimensionMismatch`] for a change of a parameter index beyond `p0`.
+pub fn parameters_at(
+    p0: &[f64],
+    changes: &[ParameterChange],
+    t: f64,
+) -> Result<Vec<f64>, EkfError> {
     let mut p = p0.to_vec();
+    for c in changes {
+        let (ParameterChange::Step { param, .. } | ParameterChange::Ramp { param, .. }) = *c;
+        if param >= p.len() {
+            return Err(EkfError::DimensionMismatch {
+                what: "parameter index of a change (parameters)",
+                expected: p.len(),
+                found: param + 1,
+            });
+        }
+    }
     for c in changes {
         match *c {
             ParameterChange::Step { param, at_s, value } => {
@@ -61,7 +79,7 @@ pub fn parameters_at(p0: &[f64], changes: &[ParameterChange], t: f64) -> Vec<f64
             }
         }
     }
-    p
+    Ok(p)
 }
 
 /// A simulated experiment: true states and noisy measurements at the sample times.
@@ -129,13 +147,13 @@ impl Experiment {
         let mut t = 0.0;
         for k in 1..=n {
             let t_next = k as f64 / fs;
-            let p = parameters_at(p0, changes, t);
+            let p = parameters_at(p0, changes, t)?;
             let mut ode = SystemOde::new(sys, &p)?;
             solver
                 .clone()
                 .integrate(&mut ode, t, &mut x, t_next, &SampleGrid::None, &mut ())?;
             t = t_next;
-            let p_now = parameters_at(p0, changes, t);
+            let p_now = parameters_at(p0, changes, t)?;
             let mut y = vec![0.0; sys.n_outputs()];
             sys.output(t, &x, &p_now, &mut y);
             for (v, d) in y.iter_mut().zip(&normals) {
@@ -154,8 +172,22 @@ impl Experiment {
 ///
 /// # Errors
 ///
-/// [`EkfError::Divergence`] (at time NaN) when P is not positive definite.
+/// [`EkfError::DimensionMismatch`] when the estimate or P does not match the truth's
+/// length; [`EkfError::Divergence`] (at time NaN) when P is not positive definite.
 pub fn nees(truth: &[f64], estimate: &[f64], p: &DMatrix<f64>) -> Result<f64, EkfError> {
+    for (what, found) in [
+        ("estimate", estimate.len()),
+        ("covariance rows", p.nrows()),
+        ("covariance columns", p.ncols()),
+    ] {
+        if found != truth.len() {
+            return Err(EkfError::DimensionMismatch {
+                what,
+                expected: truth.len(),
+                found,
+            });
+        }
+    }
     let e = DVector::from_fn(truth.len(), |i, _| truth[i] - estimate[i]);
     let chol = p.clone().cholesky().ok_or_else(|| EkfError::Divergence {
         time: f64::NAN,

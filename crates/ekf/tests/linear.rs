@@ -247,3 +247,39 @@ fn divergence_is_detected_with_the_time() {
         e => panic!("{e:?}"),
     }
 }
+
+#[test]
+fn nees_and_parameters_at_refuse_inconsistent_sizes() {
+    use ekf::simulation::{nees, parameters_at, ParameterChange};
+    use ekf::EkfError;
+    let p = nalgebra::DMatrix::<f64>::identity(2, 2);
+    assert!(matches!(
+        nees(&[1.0, 2.0], &[1.0], &p),
+        Err(EkfError::DimensionMismatch { found: 1, .. })
+    ));
+    assert!(matches!(
+        nees(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0], &p),
+        Err(EkfError::DimensionMismatch { .. })
+    ));
+    // e = (1, 2) with P = I: 1 + 4.
+    assert_eq!(nees(&[1.0, 2.0], &[0.0, 0.0], &p).unwrap(), 5.0);
+    let change = [ParameterChange::Step {
+        param: 3,
+        at_s: 0.0,
+        value: 1.0,
+    }];
+    assert!(matches!(
+        parameters_at(&[0.0, 0.0], &change, 1.0),
+        Err(EkfError::DimensionMismatch { .. })
+    ));
+    let ramp = [ParameterChange::Ramp {
+        param: 1,
+        start_s: 0.0,
+        end_s: 2.0,
+        to: 4.0,
+    }];
+    assert_eq!(
+        parameters_at(&[0.0, 0.0], &ramp, 1.0).unwrap(),
+        vec![0.0, 2.0]
+    );
+}
