@@ -70,12 +70,22 @@ impl ObservabilityProblem {
             .collect()
     }
 
-    /// Names of the unknowns.
+    /// Names of the unknowns (a parameter index beyond the system's, which the analyses
+    /// refuse with [`ObservabilityError::IndexOutOfRange`], is named `parameter #i (out of
+    /// range)`).
     pub fn unknown_names<Sys: System>(&self, sys: &Sys) -> Vec<String> {
         let (sn, pn) = (sys.state_names(), sys.param_names());
         self.unknowns(sys)
             .iter()
-            .map(|&(is_p, i)| if is_p { pn[i].clone() } else { sn[i].clone() })
+            .map(|&(is_p, i)| {
+                let names = if is_p { &pn } else { &sn };
+                names.get(i).cloned().unwrap_or_else(|| {
+                    format!(
+                        "{} #{i} (out of range)",
+                        if is_p { "parameter" } else { "state" }
+                    )
+                })
+            })
             .collect()
     }
 

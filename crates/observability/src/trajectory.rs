@@ -184,12 +184,16 @@ impl SweepReport {
                 format!("{lo}-{hi}")
             ));
             for t in at {
+                // The analysis time `t` (or the last one); "-" for a report without times.
                 let i = self
                     .times_s
                     .iter()
                     .position(|x| (x - t).abs() < 1e-9)
-                    .unwrap_or(self.times_s.len() - 1);
-                s.push_str(&format!(" {:>12.4e}", c.index[i]));
+                    .or(self.times_s.len().checked_sub(1));
+                match i.and_then(|i| c.index.get(i)) {
+                    Some(v) => s.push_str(&format!(" {v:>12.4e}")),
+                    None => s.push_str(&format!(" {:>12}", "-")),
+                }
             }
             s.push('\n');
         }

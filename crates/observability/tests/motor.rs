@@ -195,3 +195,32 @@ fn measured_and_augmented_adaptors_give_the_same_matrix_as_selections() {
         (&o - &oa).amax()
     );
 }
+
+#[test]
+fn names_and_tables_of_degenerate_inputs_do_not_panic() {
+    use observability::{SweepCase, SweepReport};
+    // A report without analysis times: the cells say "-".
+    let report = SweepReport {
+        times_s: Vec::new(),
+        cases: vec![SweepCase {
+            name: "empty".into(),
+            sensors: vec!["i1".into()],
+            params: Vec::new(),
+            rank: Vec::new(),
+            index: Vec::new(),
+        }],
+        elapsed_s: 0.0,
+    };
+    let table = report.table(&[0.1, 0.5]);
+    assert_eq!(
+        table.lines().nth(1).unwrap().matches(" -").count(),
+        2,
+        "{table}"
+    );
+    // A parameter index beyond the model's: named, and refused by the analysis.
+    let motor = InductionMotor::table_8();
+    let model = LumpedRotor::new(&motor);
+    let problem = ObservabilityProblem::new(&model, &[0], &[99]);
+    let names = problem.unknown_names(&model);
+    assert_eq!(names.last().unwrap(), "parameter #99 (out of range)");
+}
