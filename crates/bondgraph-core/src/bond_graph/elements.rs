@@ -2,6 +2,7 @@
 
 use std::fmt::Debug;
 
+use crate::error::CoreError;
 use crate::scalar::Scalar;
 
 /// Index of an element in a [`super::BondGraph`].
@@ -181,12 +182,23 @@ impl Entry {
     }
 
     /// The value for a parameter vector.
-    pub fn value<S: Scalar>(&self, p: &[S]) -> S {
-        match *self {
+    ///
+    /// # Errors
+    ///
+    /// [`CoreError::IndexOutOfRange`] when the entry names a parameter beyond `p`.
+    pub fn value<S: Scalar>(&self, p: &[S]) -> Result<S, CoreError> {
+        let get = |id: ParamId| {
+            p.get(id.0).copied().ok_or(CoreError::IndexOutOfRange {
+                what: "parameter",
+                index: id.0,
+                len: p.len(),
+            })
+        };
+        Ok(match *self {
             Entry::Const(v) => S::from_f64(v),
-            Entry::Param { id, scale } => p[id.0] * scale,
-            Entry::InverseParam { id, scale } => S::from_f64(scale) / p[id.0],
-        }
+            Entry::Param { id, scale } => get(id)? * scale,
+            Entry::InverseParam { id, scale } => S::from_f64(scale) / get(id)?,
+        })
     }
 }
 
@@ -423,5 +435,30 @@ impl ElementId {
     /// added).
     pub fn from_index(index: usize) -> Self {
         ElementId(index)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entry_values_and_a_parameter_beyond_the_vector() {
+        let p = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(Entry::Const(1.5).value(&p).unwrap(), 1.5);
+        let id = ParamId(3);
+        assert_eq!(Entry::Param { id, scale: 2.0 }.value(&p).unwrap(), 8.0);
+        assert_eq!(
+            Entry::InverseParam { id, scale: 2.0 }.value(&p).unwrap(),
+            0.5
+        );
+        assert!(matches!(
+            Entry::Param { id, scale: 2.0 }.value(&p[..2]),
+            Err(CoreError::IndexOutOfRange {
+                index: 3,
+                len: 2,
+                ..
+            })
+        ));
     }
 }
