@@ -1,20 +1,10 @@
 //! The `machdiag` binary end to end: the default job, every input format, and bad input
 //! (one-line error, exit code 2).
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{assert_fails, machdiag};
 
-fn machdiag(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("machdiag-cli-{}", std::process::id()));
@@ -37,21 +27,6 @@ fn write_f32(name: &str, x: &[f64]) -> String {
 
 fn json(stdout: &str) -> serde_json::Value {
     serde_json::from_str(stdout).expect("valid JSON on stdout")
-}
-
-/// One-line error on stderr (after any warnings about the signal), exit code 2.
-fn assert_fails(args: &[&str], needle: &str) {
-    let (code, _, err) = machdiag(args);
-    assert_eq!(code, 2, "{args:?}: stderr {err}");
-    let lines: Vec<&str> = err
-        .lines()
-        .filter(|l| !l.trim().is_empty() && !l.starts_with("warning: "))
-        .collect();
-    assert_eq!(lines.len(), 1, "{args:?}: {err}");
-    assert!(
-        lines[0].starts_with("error: ") && lines[0].contains(needle),
-        "{args:?}: {err}"
-    );
 }
 
 /// A 1 s, 12 kHz signal with impulses every 1/BPFO of a 6205 at 30 Hz (107.55 Hz), as text.

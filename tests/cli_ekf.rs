@@ -1,22 +1,11 @@
 //! `machdiag ekf` end to end on a simulated recording of the Table 8 motor.
 
-use std::process::Command;
+mod common;
+use common::machdiag;
 
 use machdiag::core::System;
 use machdiag::ekf::{Experiment, ParameterChange};
 use machdiag::motor::{InductionMotor, LumpedRotor};
-
-fn machdiag(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn tracks_a_stator_resistance_step_from_a_csv() {

@@ -3,20 +3,10 @@
 //! recording, negative numbers reaching the range checks, dead and clipped sensors, and
 //! further watched frequencies that must not change the built-in indicators.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{assert_fails, machdiag};
 
-fn machdiag(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use std::path::PathBuf;
 
 fn temp(name: &str) -> String {
     let dir = std::env::temp_dir().join(format!("machdiag-inputs-{}", std::process::id()));
@@ -30,18 +20,6 @@ fn fixture(name: &str) -> String {
         .join(name)
         .display()
         .to_string()
-}
-
-/// One-line error on stderr, exit code 2.
-fn assert_fails(args: &[&str], needle: &str) {
-    let (code, _, err) = machdiag(args);
-    assert_eq!(code, 2, "{args:?}: stderr {err}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{args:?}: {err}");
-    assert!(
-        lines[0].starts_with("error: ") && lines[0].contains(needle),
-        "{args:?}: {err}"
-    );
 }
 
 fn json(stdout: &str) -> serde_json::Value {

@@ -1,18 +1,7 @@
 //! `machdiag observability` end to end.
 
-use std::process::Command;
-
-fn machdiag(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::machdiag;
 
 #[test]
 fn json_report_of_a_sensor_set_with_a_parameter() {

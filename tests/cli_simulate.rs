@@ -1,20 +1,10 @@
 //! `machdiag simulate` end to end: CSV and WAV outputs with their metadata, read back by
 //! `machdiag diagnose`, and bad input (one-line error, exit code 2).
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::{assert_fails, machdiag};
 
-fn machdiag(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_machdiag"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("machdiag-sim-{}", std::process::id()));
@@ -95,18 +85,6 @@ fn wav_output_keeps_the_rate_and_both_channels() {
     let spec = reader.spec();
     assert_eq!((spec.channels, spec.sample_rate), (2, 20_000));
     assert_eq!(reader.len(), 2 * 1000);
-}
-
-/// One-line error on stderr, exit code 2.
-fn assert_fails(args: &[&str], needle: &str) {
-    let (code, _, err) = machdiag(args);
-    assert_eq!(code, 2, "{args:?}: stderr {err}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{args:?}: {err}");
-    assert!(
-        lines[0].starts_with("error: ") && lines[0].contains(needle),
-        "{args:?}: {err}"
-    );
 }
 
 #[test]
