@@ -4,7 +4,7 @@
 //! further watched frequencies that must not change the built-in indicators.
 
 mod common;
-use common::{assert_fails, machdiag};
+use common::{assert_fails, json, machdiag};
 
 use std::path::PathBuf;
 
@@ -22,28 +22,12 @@ fn fixture(name: &str) -> String {
         .to_string()
 }
 
-fn json(stdout: &str) -> serde_json::Value {
-    serde_json::from_str(stdout).expect("valid JSON on stdout")
-}
-
-/// 2 s at 12 kHz: impulses every 1/BPFO of a 6205 at 30 Hz ringing at 2.5 kHz, in a
-/// deterministic broadband background; values rounded to 4 decimals (what a CSV holds).
+/// The common outer-race signal rounded to 4 decimals (what a CSV holds).
 fn outer_race_like() -> Vec<f64> {
-    let fs: f64 = 12_000.0;
-    let bpfo = 3.5848 * 30.0;
-    let mut x: Vec<f64> = (0..24_000)
-        .map(|i| 0.05 * ((i as f64 * 1.618).sin() + (i as f64 * 0.731).cos()))
-        .collect();
-    let mut t0: f64 = 0.001;
-    while t0 < 2.0 {
-        let first = (t0 * fs).ceil() as usize;
-        for i in first..(first + 60).min(x.len()) {
-            let tau = i as f64 / fs - t0;
-            x[i] += (-tau * 1500.0).exp() * (2.0 * std::f64::consts::PI * 2500.0 * tau).sin();
-        }
-        t0 += 1.0 / bpfo;
-    }
-    x.iter().map(|v| (v * 1e4).round() / 1e4).collect()
+    common::outer_race_like()
+        .iter()
+        .map(|v| (v * 1e4).round() / 1e4)
+        .collect()
 }
 
 const DIAG: [&str; 6] = ["--fs", "12000", "--rpm", "1800", "--bearing", "skf-6205"];
