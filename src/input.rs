@@ -191,12 +191,27 @@ fn unreadable(path: &Path, e: impl std::fmt::Display) -> InputError {
 ///
 /// An [`InputError`] naming the file and what is wrong with it.
 pub fn read(path: &Path, format: Format, selection: &Selection) -> Result<Recording, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| unreadable(path, e))?;
+    read_bytes(&bytes, path, format, selection)
+}
+
+/// Reads a recording from the bytes of a file (`path` names it in errors only).
+///
+/// # Errors
+///
+/// As [`read`], but never [`InputError::Unreadable`] for the file system.
+pub fn read_bytes(
+    bytes: &[u8],
+    path: &Path,
+    format: Format,
+    selection: &Selection,
+) -> Result<Recording, InputError> {
     let recording = match format {
-        Format::F32 => raw(path, 4)?,
-        Format::F64 => raw(path, 8)?,
-        Format::Csv => csv_column(path, selection.column.as_deref())?,
-        Format::Wav => wav(path, selection.channel)?,
-        Format::Mat => mat(path, selection.variable.as_deref())?,
+        Format::F32 => raw(bytes, path, 4)?,
+        Format::F64 => raw(bytes, path, 8)?,
+        Format::Csv => csv_column(&text(bytes, path)?, path, selection.column.as_deref())?,
+        Format::Wav => wav(bytes, path, selection.channel)?,
+        Format::Mat => mat(bytes, path, selection.variable.as_deref())?,
     };
     if recording.samples.is_empty() {
         return Err(InputError::Empty {
@@ -206,8 +221,7 @@ pub fn read(path: &Path, format: Format, selection: &Selection) -> Result<Record
     Ok(recording)
 }
 
-fn raw(path: &Path, sample_bytes: usize) -> Result<Recording, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| unreadable(path, e))?;
+fn raw(bytes: &[u8], path: &Path, sample_bytes: usize) -> Result<Recording, InputError> {
     if bytes.len() % sample_bytes != 0 {
         return Err(InputError::RawSize {
             path: path.to_path_buf(),
@@ -223,13 +237,41 @@ fn raw(path: &Path, sample_bytes: usize) -> Result<Recording, InputError> {
     } else {
         bytes
             .chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
             .collect()
     };
     Ok(Recording {
         samples,
         sampling_hz: None,
     })
+}
+
+/// The text of a CSV file: UTF-8 (a byte-order mark dropped), UTF-16 with its byte-order
+/// mark (what spreadsheets save as "Unicode text"), else Latin-1.
+fn text(bytes: &[u8], path: &Path) -> Result<String, InputError> {
+    let utf16 = |little: bool| {
+        let units: Vec<u16> = bytes[2..]
+            .chunks(2)
+            .map(|c| match (c, little) {
+                ([a, b], true) => u16::from_le_bytes([*a, *b]),
+                ([a, b], false) => u16::from_be_bytes([*a, *b]),
+                _ => 0xFFFD,
+            })
+            .collect();
+        String::from_utf16(&units).map_err(|_| unreadable(path, "invalid UTF-16 text"))
+    };
+    match bytes {
+        [0xFF, 0xFE, ..] => utf16(true),
+        [0xFE, 0xFF, ..] => utf16(false),
+        _ => {
+            let bytes = bytes.strip_prefix(&[0xEF, 0xBB, 0xBF]).unwrap_or(bytes);
+            // Not UTF-8: a Latin-1 (ISO 8859-1) export, where the only bytes above 0x7F are
+            // in names and units ("m/s²"); each byte is its own code point.
+            Ok(std::str::from_utf8(bytes)
+                .map(str::to_string)
+                .unwrap_or_else(|_| bytes.iter().map(|&b| char::from(b)).collect()))
+        }
+    }
 }
 
 /// The column separator of a CSV text: `;` or a tab when every one of the first lines has
@@ -305,9 +347,8 @@ fn csv_rows(
     Ok(out)
 }
 
-fn csv_column(path: &Path, column: Option<&str>) -> Result<Recording, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| unreadable(path, e))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+fn csv_column(text: &str, path: &Path, column: Option<&str>) -> Result<Recording, InputError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let delimiter = sniff_delimiter(text);
     let decimal_comma = delimiter != Some(b',');
     let rows = csv_rows(path, text, delimiter)?;
@@ -379,8 +420,8 @@ fn csv_column(path: &Path, column: Option<&str>) -> Result<Recording, InputError
     })
 }
 
-fn wav(path: &Path, channel: usize) -> Result<Recording, InputError> {
-    let mut reader = hound::WavReader::open(path).map_err(|e| unreadable(path, e))?;
+fn wav(bytes: &[u8], path: &Path, channel: usize) -> Result<Recording, InputError> {
+    let mut reader = hound::WavReader::new(bytes).map_err(|e| unreadable(path, e))?;
     let spec = reader.spec();
     let channels = spec.channels as usize;
     if channel >= channels {
@@ -397,7 +438,7 @@ fn wav(path: &Path, channel: usize) -> Result<Recording, InputError> {
             .collect::<Result<_, _>>()
             .map_err(|e| unreadable(path, e))?,
         hound::SampleFormat::Int => {
-            let scale = 1.0 / (1u64 << (spec.bits_per_sample - 1)) as f64;
+            let scale = 0.5f64.powi(i32::from(spec.bits_per_sample) - 1);
             reader
                 .samples::<i32>()
                 .map(|s| s.map(|v| v as f64 * scale))
@@ -411,8 +452,7 @@ fn wav(path: &Path, channel: usize) -> Result<Recording, InputError> {
     })
 }
 
-fn mat(path: &Path, variable: Option<&str>) -> Result<Recording, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| unreadable(path, e))?;
+fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, InputError> {
     let unsupported = |reason: String| InputError::MatUnsupported {
         path: path.to_path_buf(),
         reason,
@@ -429,7 +469,7 @@ fn mat(path: &Path, variable: Option<&str>) -> Result<Recording, InputError> {
             bytes.len()
         )));
     }
-    let mat = matfile::MatFile::parse(bytes.as_slice())
+    let mat = matfile::MatFile::parse(bytes)
         .map_err(|e| unsupported(format!("not a readable .mat file (truncated?): {e}")))?;
     if mat.arrays().is_empty() {
         return Err(unsupported(

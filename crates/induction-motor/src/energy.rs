@@ -7,7 +7,9 @@
 //! Σ R_m,k φ̇_k², the bar losses Σ R_r,k i_bar,k², friction R_br ω², the load power T_L ω,
 //! and the air-gap energy W_mag = ½ Σ_axes (a φ_s² + 2b φ_s φ_r + c φ_r²).
 
+use crate::error::MotorError;
 use crate::model::InductionMotor;
+use bondgraph_core::System;
 
 /// Power flows at a state (W).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,17 +41,44 @@ impl MotorPowers {
 }
 
 impl InductionMotor {
+    fn check_state(&self, x: &[f64]) -> Result<(), MotorError> {
+        if x.len() != self.n_states() {
+            return Err(MotorError::StateLength {
+                expected: self.n_states(),
+                found: x.len(),
+            });
+        }
+        Ok(())
+    }
+
     /// Magnetic plus kinetic energy of state `x` (J).
-    pub fn stored_energy(&self, x: &[f64]) -> f64 {
+    ///
+    /// # Errors
+    ///
+    /// [`MotorError::StateLength`] for a wrong `x`.
+    pub fn stored_energy(&self, x: &[f64]) -> Result<f64, MotorError> {
+        self.check_state(x)?;
         let (a, b, c) = self.reluctances();
         let magnetic: f64 = (0..2)
             .map(|k| 0.5 * (a * x[k] * x[k] + 2.0 * b * x[k] * x[k + 2] + c * x[k + 2] * x[k + 2]))
             .sum();
-        magnetic + 0.5 * x[4] * x[4] / self.params().inertia_kg_m2
+        Ok(magnetic + 0.5 * x[4] * x[4] / self.params().inertia_kg_m2)
     }
 
     /// The power flows at time `t`, state `x`, parameters `p`.
-    pub fn powers(&self, t: f64, x: &[f64], p: &[f64]) -> MotorPowers {
+    ///
+    /// # Errors
+    ///
+    /// [`MotorError::StateLength`] or [`MotorError::ParameterLength`] for a wrong `x` or
+    /// `p`.
+    pub fn powers(&self, t: f64, x: &[f64], p: &[f64]) -> Result<MotorPowers, MotorError> {
+        self.check_state(x)?;
+        if p.len() != self.n_params() {
+            return Err(MotorError::ParameterLength {
+                expected: self.n_params(),
+                found: p.len(),
+            });
+        }
         let l = self.layout();
         let e = self.evaluate(t, x, p);
         let v = self.supply().voltages(t);
@@ -68,6 +97,6 @@ impl InductionMotor {
             .sum();
         out.friction_w = p[l.friction()] * e.speed * e.speed;
         out.load_w = (p[l.load_torque()] + self.load().at(t)) * e.speed;
-        out
+        Ok(out)
     }
 }

@@ -37,6 +37,14 @@ pub enum MotorError {
         /// Given length.
         found: usize,
     },
+    /// A state vector of the wrong length.
+    #[error("state vector has length {found}, expected {expected}")]
+    StateLength {
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        found: usize,
+    },
     /// The supply gave a non-finite voltage.
     #[error("supply voltage is not finite at t = {time} s: phase {phase} = {value}")]
     NonFiniteSupply {

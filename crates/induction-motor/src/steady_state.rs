@@ -47,9 +47,23 @@ impl InductionMotor {
     ///
     /// # Errors
     ///
-    /// [`MotorError::NotSymmetric`] for unequal phases or bars or a supply other than
-    /// [`Supply::Balanced`].
+    /// [`MotorError::ParameterLength`] or [`MotorError::InvalidParameter`] for a wrong `p`
+    /// or a non-finite speed, [`MotorError::NotSymmetric`] for unequal phases or bars or a
+    /// supply other than [`Supply::Balanced`].
     pub fn phasor_solution(&self, speed_rad_s: f64, p: &[f64]) -> Result<SteadyState, MotorError> {
+        self.check_params(p)?;
+        if !speed_rad_s.is_finite() {
+            return Err(MotorError::InvalidParameter {
+                name: "speed (rad/s)",
+                value: speed_rad_s,
+                range: "finite",
+            });
+        }
+        self.phasor(speed_rad_s, p)
+    }
+
+    /// [`InductionMotor::phasor_solution`] for a checked `p`.
+    fn phasor(&self, speed_rad_s: f64, p: &[f64]) -> Result<SteadyState, MotorError> {
         let (peak, f) = match self.supply() {
             Supply::Balanced {
                 peak_v,
@@ -113,13 +127,21 @@ impl InductionMotor {
     /// As [`InductionMotor::phasor_solution`]; [`MotorError::NoSteadyState`] when the load
     /// exceeds the pull-out torque.
     pub fn steady_state(&self, p: &[f64], extra_load_nm: f64) -> Result<SteadyState, MotorError> {
+        self.check_params(p)?;
+        if !extra_load_nm.is_finite() {
+            return Err(MotorError::InvalidParameter {
+                name: "extra load (N·m)",
+                value: extra_load_nm,
+                range: "finite",
+            });
+        }
         let l = self.layout();
         let load = p[l.load_torque()] + extra_load_nm;
         let friction = p[l.friction()];
         let n_p = f64::from(self.params().pole_pairs);
         let sync = std::f64::consts::TAU * self.supply().frequency_hz() / n_p;
         let excess = |w: f64| -> Result<f64, MotorError> {
-            Ok(self.phasor_solution(w, p)?.torque_nm - friction * w - load)
+            Ok(self.phasor(w, p)?.torque_nm - friction * w - load)
         };
         // From synchronous speed down: the first sign change brackets the stable point.
         let steps = 2000;
@@ -156,6 +178,6 @@ impl InductionMotor {
                 hi = mid;
             }
         }
-        self.phasor_solution(0.5 * (lo + hi), p)
+        self.phasor(0.5 * (lo + hi), p)
     }
 }

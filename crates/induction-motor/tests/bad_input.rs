@@ -85,3 +85,34 @@ fn parameter_vectors_and_symmetry_are_checked() {
         MotorError::NoSteadyState { .. }
     ));
 }
+
+#[test]
+fn public_functions_refuse_wrong_lengths_instead_of_panicking() {
+    let m = InductionMotor::table_8();
+    let p = m.params().to_vector();
+    let x = [0.0; 6];
+    let short_p = MotorError::ParameterLength {
+        expected: 45,
+        found: 3,
+    };
+    assert_eq!(m.phasor_solution(150.0, &p[..3]).unwrap_err(), short_p);
+    assert_eq!(m.steady_state(&p[..3], 0.0).unwrap_err(), short_p);
+    assert_eq!(m.powers(0.0, &x, &p[..3]).unwrap_err(), short_p);
+    let short_x = MotorError::StateLength {
+        expected: 6,
+        found: 4,
+    };
+    assert_eq!(m.stored_energy(&x[..4]).unwrap_err(), short_x);
+    assert_eq!(m.powers(0.0, &x[..4], &p).unwrap_err(), short_x);
+    assert!(matches!(
+        m.phasor_solution(f64::NAN, &p).unwrap_err(),
+        MotorError::InvalidParameter { .. }
+    ));
+    assert!(matches!(
+        m.steady_state(&p, f64::INFINITY).unwrap_err(),
+        MotorError::InvalidParameter { .. }
+    ));
+    // The right lengths still work: zero state, zero energy.
+    assert_eq!(m.stored_energy(&x).unwrap(), 0.0);
+    assert!(m.powers(0.0, &x, &p).unwrap().input_w.is_finite());
+}

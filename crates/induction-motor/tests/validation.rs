@@ -81,7 +81,7 @@ fn time_domain_stays_on_the_phasor_steady_state() {
 fn energy_balance(motor: &InductionMotor, p: &[f64], t_end: f64) -> (f64, f64, f64) {
     let mut ode = FnOde::new(8, |t, x: &[f64], dx: &mut [f64]| {
         motor.rhs(t, &x[..6], p, &mut dx[..6]);
-        let w = motor.powers(t, &x[..6], p);
+        let w = motor.powers(t, &x[..6], p).unwrap();
         dx[6] = w.storage_rate_w();
         dx[7] = w.input_w;
     });
@@ -89,7 +89,7 @@ fn energy_balance(motor: &InductionMotor, p: &[f64], t_end: f64) -> (f64, f64, f
     solver(1e-11)
         .integrate(&mut ode, 0.0, &mut x, t_end, &SampleGrid::None, &mut ())
         .unwrap();
-    (motor.stored_energy(&x[..6]), x[6], x[7])
+    (motor.stored_energy(&x[..6]).unwrap(), x[6], x[7])
 }
 
 #[test]
