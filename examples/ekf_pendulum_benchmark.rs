@@ -1,8 +1,12 @@
 //! A standard nonlinear benchmark for the EKF: a pendulum θ'' = −(g/l) sin θ (g/l = 9.81)
 //! with a noisy angle sensor (σ = 0.05 rad) at 100 Hz, process noise of spectral density
 //! 0.01 on the angular rate, 100 seeded Monte Carlo runs of 5 s from θ₀ = 1 rad. Reports the
-//! RMSE of both states, the mean NEES (χ²₂: 2) and NIS (χ²₁: 1) with their 99.7 % bounds,
-//! and the time per predict+update step; writes the first run's data to
+//! RMSE of both states, the mean NEES (χ²₂: 2) and NIS (χ²₁: 1) with the consistency tests
+//! of Bar-Shalom, Li & Kirubarajan (2001, §5.4) (`ekf::consistency`: each step's average over
+//! the independent runs against its 95 % interval, and the grand mean against 3 standard
+//! errors of the runs' own spread, which the autocorrelation within a run does not bias), and
+//! the time per predict+update step; exits with status 1 when a test fails. Writes the first
+//! run's data to
 //! `pendulum_run0.csv` (t, true θ, true ω, measured θ) for the filterpy peer
 //! `benches/peers/pendulum_filterpy.py`, which filters the same data with filterpy's
 //! ExtendedKalmanFilter.
@@ -10,7 +14,7 @@
 //! `cargo run --release --example ekf_pendulum_benchmark [-- --out DIR --quick]`
 
 use machdiag::core::{Scalar, System};
-use machdiag::ekf::{chi_square_mean_interval, nees, ContinuousDiscreteEkf, Propagation};
+use machdiag::ekf::{monte_carlo_consistency, nees, ContinuousDiscreteEkf, Propagation};
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
 use nalgebra::DMatrix;
@@ -63,9 +67,9 @@ fn truth_step(x: &mut [f64; 2], dt: f64, q: f64, rng: &mut rand::rngs::StdRng) {
     }
 }
 
-/// One run: squared errors of θ and ω, NEES and NIS sums, seconds per step, the data rows
-/// (t, θ, ω, measured θ) and the θ estimates.
-type Run = (f64, f64, f64, f64, f64, Vec<[f64; 4]>, Vec<f64>);
+/// One run: squared errors of θ and ω, NEES and NIS at every step, seconds per step, the
+/// data rows (t, θ, ω, measured θ) and the θ estimates.
+type Run = (f64, f64, Vec<f64>, Vec<f64>, f64, Vec<[f64; 4]>, Vec<f64>);
 
 fn main() {
     let opts = ExampleOptions::from_args();
@@ -88,7 +92,8 @@ fn main() {
             .unwrap()
             .with_propagation(Propagation::Rk4 { substeps: 4 })
             .unwrap();
-            let (mut se0, mut se1, mut s_nees, mut s_nis) = (0.0, 0.0, 0.0, 0.0);
+            let (mut se0, mut se1) = (0.0, 0.0);
+            let (mut s_nees, mut s_nis) = (Vec::new(), Vec::new());
             let mut rows = Vec::new();
             let mut est = Vec::new();
             let start = std::time::Instant::now();
@@ -100,8 +105,8 @@ fn main() {
                 let e = f.state();
                 se0 += (e[0] - x[0]).powi(2);
                 se1 += (e[1] - x[1]).powi(2);
-                s_nees += nees(&x, e, f.covariance()).unwrap();
-                s_nis += r.nis;
+                s_nees.push(nees(&x, e, f.covariance()).unwrap());
+                s_nis.push(r.nis);
                 rows.push([k as f64 * dt, x[0], x[1], y]);
                 est.push(e[0]);
             }
@@ -112,43 +117,52 @@ fn main() {
     let samples = (runs * steps) as f64;
     let rmse0 = (results.iter().map(|r| r.0).sum::<f64>() / samples).sqrt();
     let rmse1 = (results.iter().map(|r| r.1).sum::<f64>() / samples).sqrt();
-    let mean_nees = results.iter().map(|r| r.2).sum::<f64>() / samples;
-    let mean_nis = results.iter().map(|r| r.3).sum::<f64>() / samples;
     let per_step = results.iter().map(|r| r.4).sum::<f64>() / runs as f64;
-    let nees_bounds = chi_square_mean_interval(2, runs * steps, 3.0);
-    let nis_bounds = chi_square_mean_interval(1, runs * steps, 3.0);
-    print_table(
-        &["quantity", "value", "reference"],
-        &[
-            vec![
-                "RMSE θ (rad)".into(),
-                format!("{rmse0:.5}"),
-                format!("sensor σ {sigma}"),
-            ],
-            vec!["RMSE ω (rad/s)".into(), format!("{rmse1:.5}"), "".into()],
-            vec![
-                "mean NEES".into(),
-                format!("{mean_nees:.4}"),
-                format!("[{:.4}, {:.4}]", nees_bounds.0, nees_bounds.1),
-            ],
-            vec![
-                "mean NIS".into(),
-                format!("{mean_nis:.4}"),
-                format!("[{:.4}, {:.4}]", nis_bounds.0, nis_bounds.1),
-            ],
-            vec![
-                "time per step".into(),
-                format!("{:.2} µs", per_step * 1e6),
-                "".into(),
-            ],
+    let nees_runs: Vec<Vec<f64>> = results.iter().map(|r| r.2.clone()).collect();
+    let nis_runs: Vec<Vec<f64>> = results.iter().map(|r| r.3.clone()).collect();
+    let nees_c = monte_carlo_consistency(&nees_runs, 2).expect("NEES runs");
+    let nis_c = monte_carlo_consistency(&nis_runs, 1).expect("NIS runs");
+    let verdict = |ok: bool| if ok { "consistent" } else { "INCONSISTENT" };
+    let mut rows = vec![
+        vec![
+            "RMSE θ (rad)".into(),
+            format!("{rmse0:.5}"),
+            format!("sensor σ {sigma}"),
         ],
-    );
+        vec!["RMSE ω (rad/s)".into(), format!("{rmse1:.5}"), "".into()],
+    ];
+    for (name, c) in [("NEES", &nees_c), ("NIS", &nis_c)] {
+        rows.push(vec![
+            format!("mean {name} (χ²{})", c.dof),
+            format!("{:.4} ± {:.4}", c.mean, c.mean_standard_error),
+            format!(
+                "[{:.4}, {:.4}]: {}",
+                c.mean_interval.0,
+                c.mean_interval.1,
+                verdict(c.is_consistent())
+            ),
+        ]);
+        rows.push(vec![
+            format!("steps with the {runs}-run {name} average inside"),
+            format!("{:.1} %", 100.0 * c.fraction_inside),
+            format!(
+                "[{:.4}, {:.4}] at each step, ≈ 95 % expected",
+                c.step_interval.0, c.step_interval.1
+            ),
+        ]);
+    }
+    rows.push(vec![
+        "time per step".into(),
+        format!("{:.2} µs", per_step * 1e6),
+        "".into(),
+    ]);
+    print_table(&["quantity", "value", "reference"], &rows);
     let r0 = &results[0];
     let run0 = (
         (r0.0 / steps as f64).sqrt(),
         (r0.1 / steps as f64).sqrt(),
-        r0.2 / steps as f64,
-        r0.3 / steps as f64,
+        r0.2.iter().sum::<f64>() / steps as f64,
+        r0.3.iter().sum::<f64>() / steps as f64,
     );
     println!(
         "run 0 alone: RMSE θ {:.5}, ω {:.5}, mean NEES {:.4}, mean NIS {:.4} (the peer filters these data)",
@@ -181,8 +195,13 @@ fn main() {
     let json = opts.write_json(
         "ekf_pendulum_benchmark.json",
         &json!({ "runs": runs, "steps": steps, "rmse_theta": rmse0, "rmse_omega": rmse1,
-                 "mean_nees": mean_nees, "nees_bounds": [nees_bounds.0, nees_bounds.1],
-                 "mean_nis": mean_nis, "nis_bounds": [nis_bounds.0, nis_bounds.1],
+                 "mean_nees": nees_c.mean, "nees_standard_error": nees_c.mean_standard_error,
+                 "nees_interval": [nees_c.mean_interval.0, nees_c.mean_interval.1],
+                 "nees_steps_inside": nees_c.fraction_inside,
+                 "mean_nis": nis_c.mean, "nis_standard_error": nis_c.mean_standard_error,
+                 "nis_interval": [nis_c.mean_interval.0, nis_c.mean_interval.1],
+                 "nis_steps_inside": nis_c.fraction_inside,
+                 "consistent": nees_c.is_consistent() && nis_c.is_consistent(),
                  "seconds_per_step": per_step,
                  "run0": { "rmse_theta": run0.0, "rmse_omega": run0.1, "mean_nees": run0.2, "mean_nis": run0.3 } }),
     );
@@ -192,4 +211,8 @@ fn main() {
         svg.display(),
         json.display()
     );
+    if !(nees_c.is_consistent() && nis_c.is_consistent()) {
+        eprintln!("the filter failed a consistency test (see the table)");
+        std::process::exit(1);
+    }
 }

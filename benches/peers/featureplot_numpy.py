@@ -1,7 +1,9 @@
 """NumPy peer of benches/featureplot.rs: the straightforward feature plot, reshape and mean
 per segment size n, on the same |x| signal (same LCG) of N = 76,800 samples.
 
-Run: python3 benches/peers/featureplot_numpy.py [--repeat K]
+Run: OPENBLAS_NUM_THREADS=1 python3 benches/peers/featureplot_numpy.py [--repeat K]
+(the reductions here do not call BLAS; the variable is set for the same conditions as
+the other peers).
 """
 import sys
 import time
@@ -37,10 +39,14 @@ def nine_features_plot(x, n_min, n_max):
         d = x[: ns * n].reshape(ns, n).mean(axis=0)
         m = d.mean()
         c = d - m
-        s = np.sqrt(np.mean(c * c))
+        c2 = c * c
+        var = np.mean(c2)
+        s = np.sqrt(var)
         rms = np.sqrt(np.mean(d * d))
         peak = (d.max() - d.min()) / 2
-        out[k] = [m, rms, np.mean(c**3) / s**3, np.mean(c**4) / s**4, peak, peak / rms, rms / m, peak / m, np.mean(np.abs(c))]
+        # Small integer powers by multiplication: NumPy sends c**3 and c**4 to libm's pow,
+        # about 25 times slower (the same values to 2e-11).
+        out[k] = [m, rms, np.mean(c2 * c) / (var * s), np.mean(c2 * c2) / (var * var), peak, peak / rms, rms / m, peak / m, np.mean(np.abs(c))]
     return out
 
 

@@ -34,11 +34,13 @@
 
 #![warn(missing_docs)]
 
+pub mod consistency;
 pub mod error;
 pub mod filter;
 pub mod identifiability;
 pub mod simulation;
 
+pub use consistency::{monte_carlo_consistency, MonteCarloConsistency};
 pub use error::EkfError;
 pub use filter::{ContinuousDiscreteEkf, DynamicNoise, Propagation, UpdateReport};
 pub use identifiability::{check_identifiability, Identifiability};

@@ -199,6 +199,10 @@ pub fn nees(truth: &[f64], estimate: &[f64], p: &DMatrix<f64>) -> Result<f64, Ek
 /// A two-sided interval that the mean of `samples` independent χ²(dof) values falls in
 /// with probability `1 − 2·tail` (Wilson–Hilferty approximation of the χ²(dof·samples)
 /// quantiles, divided by `samples`).
+///
+/// Only for *independent* values, such as one step's NEES over independent Monte Carlo
+/// runs: a filter's NEES at successive steps of one run is correlated, and the mean over
+/// them needs [`crate::consistency`]'s tests.
 pub fn chi_square_mean_interval(dof: usize, samples: usize, z: f64) -> (f64, f64) {
     let k = (dof * samples) as f64;
     let q = |zz: f64| k * (1.0 - 2.0 / (9.0 * k) + zz * (2.0 / (9.0 * k)).sqrt()).powi(3);

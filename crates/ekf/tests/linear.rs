@@ -283,3 +283,64 @@ fn nees_and_parameters_at_refuse_inconsistent_sizes() {
         vec![0.0, 2.0]
     );
 }
+
+/// Monte Carlo NEES of the oscillator with an exact truth: x(t) = Φ(t) x₀ in closed form
+/// (x'' + 0.4 x' + 4 x = 0: α = −0.2, ω = √3.96), x₀ drawn from the filter's prior, no
+/// process noise, measurement noise σ² = 0.01; the filter is told `r_filter`.
+fn oscillator_nees(runs: u64, steps: usize, r_filter: f64) -> Vec<Vec<f64>> {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let (alpha, omega, dt) = (-0.2f64, 3.96f64.sqrt(), 0.1);
+    let phi = |t: f64| {
+        let (s, c, e) = ((omega * t).sin(), (omega * t).cos(), (alpha * t).exp());
+        [
+            [e * (c - alpha / omega * s), e * s / omega],
+            [-4.0 * e * s / omega, e * (c + alpha / omega * s)],
+        ]
+    };
+    (0..runs)
+        .map(|seed| {
+            let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+            let mut n = || -> f64 { StandardNormal.sample(&mut rng) };
+            let x0 = [0.5 + n(), 0.5 + 2f64.sqrt() * n()];
+            let mut f = ContinuousDiscreteEkf::new(
+                &Oscillator,
+                &[],
+                0.0,
+                &[0.5, 0.5],
+                DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 2.0])),
+                DMatrix::zeros(2, 2),
+                DMatrix::from_element(1, 1, r_filter),
+            )
+            .unwrap()
+            .with_propagation(Propagation::Rk4 { substeps: 10 })
+            .unwrap();
+            (1..=steps)
+                .map(|k| {
+                    let t = k as f64 * dt;
+                    let m = phi(t);
+                    let x = [
+                        m[0][0] * x0[0] + m[0][1] * x0[1],
+                        m[1][0] * x0[0] + m[1][1] * x0[1],
+                    ];
+                    f.step(t, &[Some(x[0] + 0.1 * n())]).unwrap();
+                    ekf::nees(&x, f.state(), f.covariance()).unwrap()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn monte_carlo_nees_of_the_exact_linear_case_is_consistent() {
+    // Linear and Gaussian with the true model and noise: NEES is exactly χ²(2) at every
+    // step (up to RK4's 1e-7 per step), so both tests pass (99.3 % each by construction).
+    let c = ekf::monte_carlo_consistency(&oscillator_nees(40, 100, 0.01), 2).unwrap();
+    assert!(c.is_consistent(), "{c:?}");
+    // Each step's average of 40 runs lies in its 95 % interval at about 95 % of the steps.
+    assert!(c.fraction_inside >= 0.85, "{}", c.fraction_inside);
+    // Told a measurement noise 4 times too small, the filter trusts its estimate too much.
+    let wrong = ekf::monte_carlo_consistency(&oscillator_nees(40, 100, 0.0025), 2).unwrap();
+    assert!(!wrong.is_consistent(), "{wrong:?}");
+    assert!(wrong.mean > 2.5, "{}", wrong.mean);
+}
