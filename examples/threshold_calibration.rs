@@ -3,11 +3,18 @@
 //! Synthetic healthy records (white noise, shaft harmonics 1–5× with random amplitudes, a
 //! discrete non-bearing line at a random frequency, and in half of them aperiodic
 //! background shocks at 2–300 per second) at random shaft speeds 10–60 Hz,
-//! sampling rates 12–96 kHz, lengths 0.1–2 s, on the three catalog bearings, are diagnosed
+//! sampling rates 12–96 kHz, lengths 0.1–5 s, on the three catalog bearings, are diagnosed
 //! with the default settings; the robust indicators of all regions are pooled and their
 //! upper percentiles reported, for the feature plot and for the two spectral reference
 //! methods (each method's indicator has its own null distribution, so each gets its own
 //! threshold). No faulty record, synthetic or real, enters the calibration.
+//!
+//! The rules, checked (the program exits with status 1 when one fails):
+//! - each reference method's threshold is its largest healthy indicator rounded up to the
+//!   next integer (over the full 600 records; with `--quick`, 60 records, only that no
+//!   healthy indicator reaches it);
+//! - each threshold of the fused pipeline's envelope methods is at least 1.25 × the largest
+//!   healthy score, synthetic or real.
 //!
 //! `cargo run --release --example threshold_calibration [-- --out DIR --quick]`
 
@@ -185,11 +192,19 @@ fn main() {
     let mut rows = Vec::new();
     let mut summary = serde_json::Map::new();
     let mut feature_plot_values = Vec::new();
+    let mut failures = 0;
     for (m, (name, threshold)) in methods.iter().enumerate() {
         let mut values: Vec<f64> = all.iter().flat_map(|r| r[m].iter().copied()).collect();
         values.sort_by(f64::total_cmp);
         let p = |q: f64| percentile(&values, q);
         let alarms = values.iter().filter(|v| **v >= *threshold).count();
+        let max = p(100.0);
+        let rule_holds = if opts.quick {
+            max < *threshold
+        } else {
+            max.floor() + 1.0 == *threshold
+        };
+        failures += usize::from(!rule_holds);
         rows.push(vec![
             name.to_string(),
             values.len().to_string(),
@@ -199,6 +214,7 @@ fn main() {
             format!("{:.2}", p(100.0)),
             format!("{threshold}"),
             format!("{:.2} %", 100.0 * alarms as f64 / values.len() as f64),
+            if rule_holds { "ok" } else { "RULE FAILS" }.to_string(),
         ]);
         summary.insert(
             name.to_string(),
@@ -219,6 +235,11 @@ fn main() {
             "max",
             "threshold",
             "false alarms",
+            if opts.quick {
+                "(max < threshold)"
+            } else {
+                "(threshold = ⌊max⌋ + 1)"
+            },
         ],
         &rows,
     );
@@ -267,6 +288,7 @@ fn main() {
         let max_real = real.iter().map(|r| r[i]).fold(0.0, f64::max);
         let largest = max_syn.max(max_real);
         let ratio = current[i] / largest.max(f64::MIN_POSITIVE);
+        failures += usize::from(ratio < 1.25);
         prow.push(vec![
             name.to_string(),
             synthetic.len().to_string(),
@@ -303,4 +325,10 @@ fn main() {
         &json!({"records": records, "methods": summary, "pipeline": pipeline}),
     );
     println!("wrote {} and {}", svg.display(), json.display());
+    if failures > 0 {
+        eprintln!(
+            "{failures} calibration rule(s) fail: recalibrate on healthy records (see the tables)"
+        );
+        std::process::exit(1);
+    }
 }

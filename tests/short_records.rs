@@ -1,6 +1,6 @@
 //! Figure 44: with 0.1 s of data the feature plot still places the fault line in its region;
-//! a power spectrum of the same samples cannot, since its bins are wider than the spacing
-//! of the regions. Synthetic (Table 1 bearing, 76.8 kHz) and real (CWRU, 12 kHz) records.
+//! the largest bin of a power spectrum of the same samples (bins wider than the spacing of
+//! the regions) does not, except in one of the five records. Synthetic (Table 1 bearing, 76.8 kHz) and real (CWRU, 12 kHz) records.
 //! The feature plot here is the dissertation's plain |x − x̄| plot: with 0.1 s the
 //! pre-whitening of the default analysis has too few samples per frequency bin (see
 //! docs/REPRODUCTION.md).
@@ -25,7 +25,15 @@ fn region_of_maximum(freqs: &[f64], values: &[f64], r: &AnalysisResult) -> Optio
         .map(|g| g.name.clone())
 }
 
-fn check(signal: &[f64], fs: f64, bearing: BearingKinematics, shaft: f64, fault: &str) {
+/// Asserts that the plain feature plot's maximum lies in `fault`'s region; returns the
+/// region of the PSD's maximum.
+fn check(
+    signal: &[f64],
+    fs: f64,
+    bearing: BearingKinematics,
+    shaft: f64,
+    fault: &str,
+) -> Option<String> {
     let mut analysis = BearingAnalysis::new(bearing, shaft).unwrap();
     analysis.preprocessing = analysis.preprocessing.clone().with_whitening(false);
     let r = analysis.run(signal, fs, None).unwrap();
@@ -40,30 +48,13 @@ fn check(signal: &[f64], fs: f64, bearing: BearingKinematics, shaft: f64, fault:
         "feature plot of {} samples",
         signal.len()
     );
-    // The PSD of the same samples: its bin is wider than the gap between the closest regions.
+    // The Welch PSD of the same samples (its bins are 37.5 Hz wide at 76.8 kHz and 23.4 Hz
+    // at 12 kHz, wider than the 21–23 Hz between the closest regions): the region of its
+    // largest bin in the search range.
     let (_, psd) = analysis
         .run_spectral(signal, fs, SpectralMethod::Welch)
         .unwrap();
-    let mut centers: Vec<f64> = r.regions.iter().map(|g| g.center_hz).collect();
-    centers.sort_by(f64::total_cmp);
-    let closest = centers
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        psd.resolution_hz() > closest,
-        "{} Hz bins vs {closest} Hz",
-        psd.resolution_hz()
-    );
-    // A bin wider than the gap cannot tell the two regions apart: whatever lies in it is
-    // attributed to both (for the CWRU inner-race record the raw spectrum's largest bin does
-    // fall on BPFI, but it also covers the ball region; see docs/REPRODUCTION.md).
-    let bin_of = |f: f64| (f / psd.resolution_hz()).round() as i64;
-    let bins: Vec<i64> = centers.iter().map(|&c| bin_of(c)).collect();
-    assert!(
-        bins.windows(2).any(|w| w[1] - w[0] <= 1),
-        "adjacent regions in neighbouring bins: {bins:?}"
-    );
+    region_of_maximum(&psd.frequencies_hz, &psd.values, &r)
 }
 
 #[test]
@@ -83,7 +74,13 @@ fn synthetic_tenth_of_a_second() {
             .generate()
             .unwrap();
         assert_eq!(x.len(), 7680);
-        check(&x, 76_800.0, bearing, 35.0, name);
+        // The dissertation's claim: the spectrum of 0.1 s cannot place the line.
+        let psd = check(&x, 76_800.0, bearing, 35.0, name);
+        assert_ne!(
+            psd.as_deref(),
+            Some(name),
+            "the PSD's maximum isolates {name}"
+        );
     }
 }
 
@@ -100,6 +97,7 @@ fn cwru_tenth_of_a_second() {
         }
         Err(e) => panic!("CWRU data folder {} missing: {e}", dir.display()),
     };
+    let mut psd_right = 0;
     for (name, fault) in [
         ("cwru_de12k_ir021_0hp_209", "inner_race"),
         ("cwru_de12k_or021at6_0hp_234", "outer_race"),
@@ -107,12 +105,17 @@ fn cwru_tenth_of_a_second() {
         let r = manifest.iter().find(|r| r.name == name).unwrap();
         let mut x = cwru_samples(&dir, r).unwrap();
         x.truncate(1200);
-        check(
+        let psd = check(
             &x,
             r.sampling_hz,
             BearingKinematics::skf_6205(),
             r.rpm / 60.0,
             fault,
         );
+        psd_right += usize::from(psd.as_deref() == Some(fault));
     }
+    // The PSD's maximum is in the right region for the inner-race record (BPFI 162 Hz, its
+    // bin 152–176 Hz) but not for the outer-race one: it cannot be relied on, while the
+    // feature plot places both (docs/REPRODUCTION.md, fig. 44).
+    assert!(psd_right < 2, "the PSD placed both records' lines");
 }

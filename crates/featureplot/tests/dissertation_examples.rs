@@ -25,17 +25,30 @@ fn sine_example_shape_factors_and_peak() {
     let sf = plot.values(Feature::ShapeFactor).unwrap();
     let at = |n: usize| sf[n - 2];
     // Closed form: the shape factor of |sin| over whole periods is π/(2√2) = 1.1107
-    // (dissertation: 1.116).
+    // (dissertation: 1.116). n = 314 is 0.9997 of a period (314.1 samples), so the sampled
+    // value lies 1.6e-4 below it; asserted to 5e-4.
     let closed = std::f64::consts::PI / (2.0 * 2.0_f64.sqrt());
     assert!(
-        (at(314) / closed - 1.0).abs() < 0.005,
+        (at(314) / closed - 1.0).abs() < 5e-4,
         "n = 314: {}",
         at(314)
     );
-    // Segments overlapping out of phase (dissertation: 1.005 at n = 471 and 785).
+    // Segments overlapping out of phase (dissertation: 1.005 at n = 471 and 785): 1.5 and
+    // 2.5 periods, so the averaged segment is (|sin θ| + |cos θ|)/2, whose shape factor is
+    // √(1 + 2/π)/(4/π) = 1.004763 (mean 2/π, mean square (1 + 2/π)/4). Sampled: 6e-6
+    // below it; asserted to 2e-5, which a flat segment (shape factor 1) misses by 240×.
+    let overlapped = (1.0 + 2.0 / std::f64::consts::PI).sqrt() / (4.0 / std::f64::consts::PI);
     for n in [471, 785] {
-        assert!((at(n) / 1.005 - 1.0).abs() < 0.005, "n = {n}: {}", at(n));
+        assert!(
+            (at(n) / overlapped - 1.0).abs() < 2e-5,
+            "n = {n}: {}",
+            at(n)
+        );
     }
+    // The same values by NumPy (reshape and mean over the segments, then √mean(d²)/mean(d)).
+    assert!((at(471) - 1.0047573722312766).abs() < 1e-12, "{}", at(471));
+    assert!((at(785) - 1.0047578818480385).abs() < 1e-12, "{}", at(785));
+    assert!((at(314) - 1.1105449425547083).abs() < 1e-12, "{}", at(314));
     // The first harmonic from the left lies within ±1 % of n = 314 (one period of |sin|).
     let window = 250..400;
     let peak = window

@@ -12,8 +12,11 @@
 //! t = 0.500 s: i_a = -6.8931024048731775 A, omega = 157.07963267949512 rad/s
 //! ```
 //!
-//! Measured agreement (2026-12-12): 3.8e-12 of the current scale, 7.2e-12 of the speed;
-//! asserted to the issue's 1 %.
+//! Measured agreement (2026-12-12): 3.8e-12 of the current scale, 7.2e-12 of the speed.
+//! Asserted to 1e-10: both integrations run at a relative tolerance of 1e-11 per step, and
+//! over the start-up's transient their global errors may grow to a few times that (the
+//! achieved differences are 26× and 14× below the bound); a model difference — a wrong
+//! parameter, a missing term — shows at 1e-3 or more.
 
 use bondgraph_core::integrate::{Dopri5, Dopri5Options, OutputRecorder, SampleGrid, SystemOde};
 use bondgraph_core::System;
@@ -28,6 +31,9 @@ const GEM: [(f64, f64, f64); 7] = [
     (0.200, -6.8931020796616265, 157.07963288949657),
     (0.500, -6.8931024048731775, 157.07963267949512),
 ];
+
+/// See the module's documentation.
+const TOLERANCE: f64 = 1e-10;
 
 #[test]
 fn free_acceleration_matches_gym_electric_motor() {
@@ -72,14 +78,15 @@ fn free_acceleration_matches_gym_electric_motor() {
         let y = rec.output(i);
         worst.0 = worst.0.max((y[0] - i_a).abs() / i_a.abs().max(6.89));
         worst.1 = worst.1.max((y[3] - omega).abs() / omega.abs());
-        // 1 % of the value, or of the steady current amplitude (6.89 A) near zero crossings.
+        // Relative to the value, or to the steady current amplitude (6.89 A) near zero
+        // crossings.
         assert!(
-            (y[0] - i_a).abs() <= 0.01 * i_a.abs().max(6.89),
+            (y[0] - i_a).abs() <= TOLERANCE * i_a.abs().max(6.89),
             "t = {t}: i_a {} vs {i_a}",
             y[0]
         );
         assert!(
-            (y[3] - omega).abs() <= 0.01 * omega.abs(),
+            (y[3] - omega).abs() <= TOLERANCE * omega.abs(),
             "t = {t}: ω {} vs {omega}",
             y[3]
         );
