@@ -4,13 +4,19 @@
 //! the squared envelope spectrum with the fault-frequency markers. The JSON gives, per
 //! fault, the strength of the envelope lines at the fault frequency, its harmonics and its
 //! modulation sidebands (shaft frequency for the IRF, FTF for the BF) as multiples of the
-//! spectrum's median.
+//! spectrum's median. A second table gives what the diagnosis makes of each record: the
+//! feature plot's indicator of the fault's region and where its maximum lies (the measured
+//! line position), the fused diagnosis's verdict and margin, and the balls' orbit
+//! frequencies at the end of the record, loaded (inner contact in compression) and
+//! unloaded, against the kinematic cage frequency.
 //!
-//! `cargo run --release --example fig15_17_fault_signatures [-- --out DIR --quick]`
+//! `cargo run --release --example fig15_17_fault_signatures [-- --out DIR --quick --solver NAME]`
 
 use machdiag::bearing::FaultFrequencies;
 use machdiag::example_support::{print_table, ExampleOptions};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::spectral::{select_envelope_band, squared_envelope_spectrum};
+use machdiag::featureplot::{BearingAnalysis, BearingKinematics};
 use machdiag::figures::waveform_panel;
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite};
@@ -36,10 +42,13 @@ fn main() {
     let mut panels = Vec::new();
     let mut rows = Vec::new();
     let mut results = Vec::new();
+    let mut diagnosis_rows = Vec::new();
+    let solver = opts.solver();
     for site in [FaultSite::Inner, FaultSite::Ball, FaultSite::Outer] {
         let (width_mm, depth_mm) = site.default_size_mm();
         let mut scenario = BearingScenario::with_fault(site, width_mm, depth_mm, 0.0);
         scenario.options.duration_s = duration;
+        scenario.options.solver = solver;
         let run = scenario.run(&mut ()).expect("simulation runs");
         let (signal, _) = run.accelerations();
         let fs = scenario.options.fs;
@@ -64,6 +73,79 @@ fn main() {
             vec![]
         };
         let name = format!("{} fault {width_mm} × {depth_mm} mm", site.name());
+        // What the diagnosis makes of it (Table 1's bearing: the MB ER-16K kinematics).
+        let kinematics = BearingKinematics::mb_er16k();
+        let region = match site {
+            FaultSite::Inner => "inner_race",
+            FaultSite::Outer => "outer_race",
+            FaultSite::Ball => "ball",
+        };
+        let fp = BearingAnalysis::new(kinematics, scenario.speed_hz)
+            .and_then(|a| a.run(&signal, fs, None))
+            .expect("feature plot");
+        let indicator = fp
+            .diagnosis
+            .indicators
+            .iter()
+            .find(|i| i.name == region)
+            .expect("the fault's region");
+        let fused = BearingDiagnosis::new(kinematics, ShaftSpeed::nominal(scenario.speed_hz))
+            .run(&signal, fs)
+            .expect("fused diagnosis");
+        // Orbit frequencies (Hz) at the end: (x ẏ − y ẋ)/(x² + y²)/2π of each ball about
+        // the housing's centre; loaded where the inner contact force is positive.
+        let xf = &run.simulation.final_state;
+        let m = run.simulation.names.len();
+        let last = &run.simulation.outputs[run.simulation.outputs.len() - m..];
+        let (mut loaded, mut unloaded) = (Vec::new(), Vec::new());
+        for k in 0..run.model.balls() {
+            let b = machdiag::bearing::BearingModel::<machdiag::bearing::BoundaryLubrication>::ball_index(k);
+            let (x, y, vx, vy) = (xf[b], xf[b + 1], xf[b + 3], xf[b + 4]);
+            let orbit = (x * vy - y * vx) / (x * x + y * y) / std::f64::consts::TAU;
+            let q = run
+                .simulation
+                .names
+                .iter()
+                .position(|n| *n == format!("ball{k}_q_inner"))
+                .map_or(0.0, |j| last[j]);
+            if q > 0.0 {
+                loaded.push(orbit);
+            } else {
+                unloaded.push(orbit);
+            }
+        }
+        let span = |v: &[f64]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                format!("{lo:.2}–{hi:.2} ({})", v.len())
+            }
+        };
+        diagnosis_rows.push(vec![
+            name.clone(),
+            format!("{} ({:.1})", fp.diagnosis.verdict.name(), indicator.value),
+            format!(
+                "{:.1} ({:+.1} %)",
+                indicator.peak_frequency_hz,
+                100.0 * (indicator.peak_frequency_hz / fault_hz - 1.0)
+            ),
+            format!(
+                "{} ({:.2})",
+                fused.decision.verdict.name(),
+                fused.decision.margin
+            ),
+            span(&loaded),
+            span(&unloaded),
+            format!("{:.2}", f.ftf_hz),
+        ]);
+        let diagnosis_json = json!({
+            "feature_plot": { "verdict": fp.diagnosis.verdict.name(), "indicator": indicator.value,
+                "peak_frequency_hz": indicator.peak_frequency_hz },
+            "fused": { "verdict": fused.decision.verdict.name(), "margin": fused.decision.margin },
+            "orbit_hz_at_end": { "loaded": loaded, "unloaded": unloaded, "ftf": f.ftf_hz },
+        });
         rows.push(vec![
             name.clone(),
             format!("{fault_hz:.2}"),
@@ -85,6 +167,8 @@ fn main() {
             "rms_acceleration_m_s2": (signal.iter().map(|v| v * v).sum::<f64>() / signal.len() as f64).sqrt(),
             "wall_time_s": run.wall_time_s,
             "accepted_steps": run.simulation.stats.accepted_steps,
+            "solver": solver.name(),
+            "diagnosis": diagnosis_json,
         }));
         panels.push(Panel::Lines(waveform_panel(
             &format!("{name}: housing acceleration"),
@@ -134,6 +218,20 @@ fn main() {
         &["fault", "fault Hz", "1×", "2×", "3×", "sidebands −/+"],
         &rows,
     );
+    println!();
+    print_table(
+        &[
+            "fault",
+            "feature plot (indicator)",
+            "its maximum at Hz",
+            "fused (margin)",
+            "orbits at end, loaded Hz (balls)",
+            "unloaded",
+            "FTF",
+        ],
+        &diagnosis_rows,
+    );
+    println!("solver: {}", solver.name());
     let svg = opts.path("fig15_17_fault_signatures.svg");
     write_svg(&svg, &panels, 3, (620, 360)).expect("figure");
     let json = opts.write_json(

@@ -17,6 +17,10 @@ pub struct ExampleOptions {
     /// Examples that read recordings: analyse only the first SECONDS of each.
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// Examples that simulate the bearing: the integrator (lawson-ssprk43, ssprk43,
+    /// dopri5, imex; default lawson-ssprk43).
+    #[arg(long)]
+    pub solver: Option<String>,
 }
 
 impl ExampleOptions {
@@ -29,6 +33,23 @@ impl ExampleOptions {
             std::process::exit(2);
         }
         options
+    }
+
+    /// The integrator `--solver` names (the default when absent); exits with a one-line
+    /// message and code 2 for an unknown name.
+    pub fn solver(&self) -> rebearing::Solver {
+        match self.solver.as_deref() {
+            None => rebearing::Solver::default(),
+            Some(name) => rebearing::Solver::from_name(name).unwrap_or_else(|| {
+                eprintln!(
+                    "error: unknown solver '{name}' ({})",
+                    rebearing::Solver::ALL
+                        .map(rebearing::Solver::name)
+                        .join(", ")
+                );
+                std::process::exit(2);
+            }),
+        }
     }
 
     /// `out/name`.

@@ -213,10 +213,19 @@ def explained(search, f, res):
             out.append((h * f + m * fr, abs(m) * SLIP * fr))
         if kind == "ball" and h > 0:
             out += [(h * f + m * ftf, abs(m) * SLIP * ftf) for m in (-2, -1, 1, 2)]
+        if kind == "outer" and h > 0:
+            # BPFO = Z FTF; unequal balls repeat once per cage turn: every multiple of FTF
+            # up to +-Z/2 around each harmonic.
+            half = int(round(1 / cr)) // 2
+            out += [(h * f + m * ftf, abs(m) * SLIP * ftf) for m in range(-half, half + 1) if m != 0]
     if kind == "ball":
         out.append((0.5 * f, 0.0))
         out += [(h * ftf, h * SLIP * ftf) for h in range(1, 6)]
-    return [(c - max(LINE_TOL * c, res) - x, c + max(LINE_TOL * c, res) + x) for c, x in out if c > 0]
+    # Each line's own window, its shaft/cage slip, and the fundamental's window carried to
+    # the line's order.
+    u = max(LINE_TOL * f, res)
+    return [(c - max(LINE_TOL * c, res) - x - c / f * u, c + max(LINE_TOL * c, res) + x + c / f * u)
+            for c, x in out if c > 0]
 
 
 def diagnose(x, fs, shaft_hz, g):

@@ -85,17 +85,13 @@ impl SimulateArgs {
                 location_deg: self.location_deg,
             });
         }
-        let solver = match self.solver.to_ascii_lowercase().as_str() {
-            "lawson-ssprk43" => Solver::LawsonSsprk43,
-            "ssprk43" => Solver::Ssprk43,
-            "dopri5" => Solver::Dopri5,
-            "imex" => Solver::Imex,
-            other => {
-                return Err(CliError::Usage(format!(
-                    "unknown solver '{other}' (lawson-ssprk43, ssprk43, dopri5, imex)"
-                )))
-            }
-        };
+        let solver = Solver::from_name(&self.solver).ok_or_else(|| {
+            CliError::Usage(format!(
+                "unknown solver '{}' ({})",
+                self.solver,
+                solver_names()
+            ))
+        })?;
         Ok(BearingScenario {
             bearing: self.bearing.clone(),
             faults,
@@ -213,4 +209,9 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// The solvers' names, comma-separated.
+pub fn solver_names() -> String {
+    Solver::ALL.map(Solver::name).join(", ")
 }

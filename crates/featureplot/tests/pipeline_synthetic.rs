@@ -111,3 +111,48 @@ fn healthy_machines_are_healthy() {
         }
     }
 }
+
+#[test]
+fn an_outer_race_fault_with_unequal_balls_is_not_a_ball_fault() {
+    // With the outer race fixed, BPFO = Z · FTF, and balls that differ (in load, spacing or
+    // size: the multibody model's unloaded balls lag the cage by 2–5 %) make the impact
+    // train periodic with the cage: lines at every multiple of FTF around the BPFO
+    // harmonics. On the MB ER-16K (Z = 9) the third of them, BPFO + 3 FTF = 12 FTF, lies
+    // 0.8 % from the ball-fault frequency 2·BSF = 11.9 FTF: a ball comb finds it.
+    let bearing = BearingKinematics::mb_er16k();
+    let (fs, shaft) = (25_600.0, 35.0);
+    let f = bearing.fault_frequencies(shaft).unwrap();
+    let n = fs as usize;
+    let mut x = vec![0.0; n];
+    // Per-ball amplitudes repeating every Z impacts.
+    let pattern = [1.0, 0.55, 1.3, 0.8, 1.45, 0.6, 1.1, 0.7, 1.25];
+    let period = 1.0 / f.bpfo_hz;
+    let mut j = 0usize;
+    while j as f64 * period < 1.0 {
+        let start = (j as f64 * period * fs).round() as usize;
+        let a = pattern[j % pattern.len()];
+        for k in 0..(0.004 * fs) as usize {
+            if start + k >= n {
+                break;
+            }
+            let t = k as f64 / fs;
+            x[start + k] += a * (-t / 4e-4).exp() * (std::f64::consts::TAU * 5_000.0 * t).sin();
+        }
+        j += 1;
+    }
+    // Gaussian-like noise from a fixed LCG (sum of 4 uniforms).
+    let mut state = 12345u64;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 * 2f64.powi(-53) - 0.5
+    };
+    for v in &mut x {
+        *v += 0.1 * (uniform() + uniform() + uniform() + uniform());
+    }
+    let r = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft))
+        .run(&x, fs)
+        .unwrap();
+    assert_eq!(r.verdict(), Verdict::OuterRace, "{:?}", r.decision);
+}

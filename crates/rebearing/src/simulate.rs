@@ -39,6 +39,21 @@ pub enum Solver {
 }
 
 impl Solver {
+    /// Every solver, the default first.
+    pub const ALL: [Solver; 4] = [
+        Solver::LawsonSsprk43,
+        Solver::Ssprk43,
+        Solver::Dopri5,
+        Solver::Imex,
+    ];
+
+    /// The solver named `name` (as [`Solver::name`] gives it, any case).
+    pub fn from_name(name: &str) -> Option<Solver> {
+        Self::ALL
+            .into_iter()
+            .find(|s| s.name().eq_ignore_ascii_case(name))
+    }
+
     /// The solver's name in the CLI and the JSON metadata.
     pub fn name(self) -> &'static str {
         match self {

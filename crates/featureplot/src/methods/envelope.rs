@@ -712,10 +712,14 @@ pub fn explained_shaft_orders(kind: FaultKind) -> i32 {
 /// The frequency intervals (Hz) a fault's lines occupy at `fundamental_hz`: harmonics 1–5
 /// with their shaft sidebands up to [`explained_shaft_orders`] (an inner-race fault also
 /// explains the shaft harmonics themselves, its load-zone modulation), the ball's ± FTF and
-/// ± 2 FTF sidebands, BSF and the cage harmonics 1–5: what a stronger fault explains and a weaker one may not use.
+/// ± 2 FTF sidebands, BSF and the cage harmonics 1–5, the outer race's cage sidebands up to
+/// ± Z/2 (unequal balls repeat once per cage turn; BPFO = Z·FTF): what a stronger fault
+/// explains and a weaker one may not use.
 /// The fault frequency fixes the harmonics, but the shaft frequency behind a sideband is
 /// known only within the rolling elements' `slip` (the fault frequency is
-/// f_r × order × (1 ± slip)), so an m-th sideband's interval is widened by m × slip × f_r.
+/// f_r × order × (1 ± slip)), so an m-th sideband's interval is widened by m × slip × f_r;
+/// and the fundamental is known only within one line window, so each interval is widened
+/// by its order times that window too.
 pub fn explained_intervals(
     spectrum: &EnvelopeSpectrum,
     search: &CombSearch,
@@ -744,6 +748,17 @@ pub fn explained_intervals(
                 centres.push((base + m * ftf, f64::abs(m) * slip * ftf));
             }
         }
+        if search.kind == FaultKind::OuterRace && h > 0 {
+            // BPFO = Z·FTF, and balls that differ (in load, spacing, size) repeat their
+            // pattern of impacts once per cage turn: lines at every multiple of FTF, up to
+            // ±Z/2 of them around each harmonic (beyond, the next harmonic's).
+            let balls = (1.0 / search.cage_ratio).round().max(1.0);
+            let half = (balls / 2.0).floor() as i32;
+            for m in (-half..=half).filter(|&m| m != 0) {
+                let m = f64::from(m);
+                centres.push((base + m * ftf, m.abs() * slip * ftf));
+            }
+        }
     }
     if search.kind == FaultKind::Ball {
         centres.push((0.5 * fundamental_hz, 0.0));
@@ -751,11 +766,15 @@ pub fn explained_intervals(
             centres.push((h as f64 * ftf, h as f64 * slip * ftf));
         }
     }
+    // The fundamental itself is known to within one line window (the comb accepts lines
+    // that far from it), so a line of order f/f₀ is uncertain by that order times it.
+    let fundamental_uncertainty = line_half_width(spectrum, fundamental_hz);
     centres
         .into_iter()
         .filter(|&(f, _)| f > 0.0)
         .map(|(f, extra)| {
-            let w = line_half_width(spectrum, f) + extra;
+            let w =
+                line_half_width(spectrum, f) + extra + f / fundamental_hz * fundamental_uncertainty;
             (f - w, f + w)
         })
         .collect()

@@ -7,7 +7,8 @@
 //!    the fault's lines are clearest, the periodicity of the rectified signal).
 //! 3. No margin reaching 1: the bearing is healthy.
 //! 4. Several faults reaching 1: each is scored again without every line the others explain
-//!    (harmonics 1–5 and their ± 1, 2 shaft sidebands, the ball's cage sidebands): its *own
+//!    (harmonics 1–5 and their ± 1, 2 shaft sidebands, the ball's and the outer race's cage
+//!    sidebands): its *own
 //!    margin*. A strong fault fills its envelope spectrum with modulation products, and a
 //!    comb of another fault can find enough of them (BPFO + f_r lies within 3 % of the
 //!    ball-fault frequency 2·BSF of a 6205, and so do its harmonics), but the comb that
