@@ -5,7 +5,7 @@
 //! largest impact of each case; the JSON has the peak and RMS accelerations and whether the
 //! peak grows with the level.
 //!
-//! `cargo run --release --example fig22_25_fault_severity [-- --out DIR --quick]`
+//! `cargo run --release --example fig22_25_fault_severity [-- --out DIR --quick --solver NAME]`
 
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
@@ -25,9 +25,16 @@ struct Case {
     window: (Vec<f64>, Vec<f64>),
 }
 
-fn simulate(site: FaultSite, width_mm: f64, depth_mm: f64, duration: f64) -> Case {
+fn simulate(
+    site: FaultSite,
+    width_mm: f64,
+    depth_mm: f64,
+    duration: f64,
+    solver: machdiag::bearing::Solver,
+) -> Case {
     let mut scenario = BearingScenario::with_fault(site, width_mm, depth_mm, 0.0);
     scenario.options.duration_s = duration;
+    scenario.options.solver = solver;
     let run = scenario.run(&mut ()).expect("simulation runs");
     let (a, _) = run.accelerations();
     let fs = scenario.options.fs;
@@ -62,7 +69,7 @@ fn main() {
         let mut peaks = Vec::new();
         let mut level_json = Vec::new();
         for (name, w, h) in LEVELS {
-            let c = simulate(site, w, h, duration);
+            let c = simulate(site, w, h, duration, opts.solver());
             severity = severity.with_series(Series::line(
                 format!("level {name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -86,7 +93,7 @@ fn main() {
         );
         let mut shape_json = Vec::new();
         for (name, w, h) in SHAPES {
-            let c = simulate(site, w, h, duration);
+            let c = simulate(site, w, h, duration, opts.solver());
             shapes = shapes.with_series(Series::line(
                 format!("{name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -119,5 +126,6 @@ fn main() {
         "fig22_25_fault_severity.json",
         &json!({ "duration_s": duration, "faults": out }),
     );
+    println!("solver: {}", opts.solver().name());
     println!("wrote {} and {}", svg.display(), json.display());
 }
