@@ -3,6 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
+mod mat_container;
+pub use mat_container::MAX_INFLATED_BYTES;
+
 use thiserror::Error;
 
 /// A recording could not be read.
@@ -469,7 +472,8 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
             bytes.len()
         )));
     }
-    let mat = matfile::MatFile::parse(bytes)
+    let arrays = mat_container::uncompressed_arrays(bytes).map_err(unsupported)?;
+    let mat = matfile::MatFile::parse(arrays.as_slice())
         .map_err(|e| unsupported(format!("not a readable .mat file (truncated?): {e}")))?;
     if mat.arrays().is_empty() {
         return Err(unsupported(

@@ -580,3 +580,30 @@ fn a_closed_pipe_ends_the_output_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+#[test]
+fn compressed_mat_files_read_like_uncompressed_ones() {
+    // The same variables saved with and without compression (tests/fixtures/make_fixtures.py).
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    let run = |name: &str| {
+        let path = dir.join(name).display().to_string();
+        let (code, out, err) = machdiag(&[
+            "featureplot",
+            path.as_str(),
+            "--fs",
+            "3000",
+            "--json",
+            "--band-hz",
+            "30",
+            "60",
+        ]);
+        assert_eq!(code, 0, "{name}: {err}");
+        // Nothing but the JSON on standard output, nothing on standard error.
+        assert!(err.trim().is_empty(), "{name}: {err}");
+        let v = json(&out);
+        (v["samples"].clone(), v["shape_factor"].clone())
+    };
+    let plain = run("two_vars.mat");
+    assert_eq!(plain.0, 1500);
+    assert_eq!(run("compressed.mat"), plain);
+}

@@ -37,7 +37,10 @@ fn valid(format: Format) -> Vec<u8> {
 
 /// Bytes near a valid file: some flipped, the file cut short or extended by junk.
 fn near(format: Format) -> impl Strategy<Value = Vec<u8>> {
-    let base = valid(format);
+    near_bytes(valid(format))
+}
+
+fn near_bytes(base: Vec<u8>) -> impl Strategy<Value = Vec<u8>> {
     let len = base.len();
     (
         prop::collection::vec((0..len, any::<u8>()), 0..8),
@@ -95,6 +98,13 @@ proptest! {
 
     #[test]
     fn mat_near_valid(bytes in near(Format::Mat)) {
+        check(&bytes, Format::Mat);
+    }
+
+    #[test]
+    fn compressed_mat_near_valid(bytes in near_bytes(std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/compressed.mat"),
+    ).expect("fixture"))) {
         check(&bytes, Format::Mat);
     }
 
