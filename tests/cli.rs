@@ -121,10 +121,16 @@ fn raw_f32_f64_csv_and_wav_inputs_agree() {
 
 #[test]
 fn mat_files_by_variable_name() {
-    let mat = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/two_vars.mat");
-    let m = mat.display().to_string();
-    // The *_DE_time variable is chosen by default; by name works too.
-    for extra in [vec![], vec!["--variable", "X105_DE_time"]] {
+    // The same variables saved without and with compression (tests/fixtures/make_fixtures.py)
+    // give the same plot; the *_DE_time variable is chosen by default, by name works too.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    let mut plots = Vec::new();
+    for (file, extra) in [
+        ("two_vars.mat", vec![]),
+        ("two_vars.mat", vec!["--variable", "X105_DE_time"]),
+        ("compressed.mat", vec![]),
+    ] {
+        let m = dir.join(file).display().to_string();
         let mut args = vec![
             "featureplot",
             m.as_str(),
@@ -138,8 +144,11 @@ fn mat_files_by_variable_name() {
         args.extend(extra);
         let (code, out, err) = machdiag(&args);
         assert_eq!(code, 0, "{err}");
+        // Nothing but the JSON on standard output, nothing on standard error.
+        assert!(err.trim().is_empty(), "{file}: {err}");
         let v = json(&out);
         assert_eq!(v["samples"], 1500);
+        plots.push(v["shape_factor"].clone());
         // The impulses repeat every 1/40 s: the plot peaks at n = 75 (40 Hz).
         let n: Vec<u64> = v["n"]
             .as_array()
@@ -162,6 +171,8 @@ fn mat_files_by_variable_name() {
         assert_eq!(peak, 75);
         assert_eq!(v["frequency_hz"].as_array().unwrap().len(), n.len());
     }
+    assert!(plots.iter().all(|p| *p == plots[0]));
+    let m = dir.join("two_vars.mat").display().to_string();
     assert_fails(
         &[
             "featureplot",
@@ -579,31 +590,4 @@ fn a_closed_pipe_ends_the_output_quietly() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
-}
-
-#[test]
-fn compressed_mat_files_read_like_uncompressed_ones() {
-    // The same variables saved with and without compression (tests/fixtures/make_fixtures.py).
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
-    let run = |name: &str| {
-        let path = dir.join(name).display().to_string();
-        let (code, out, err) = machdiag(&[
-            "featureplot",
-            path.as_str(),
-            "--fs",
-            "3000",
-            "--json",
-            "--band-hz",
-            "30",
-            "60",
-        ]);
-        assert_eq!(code, 0, "{name}: {err}");
-        // Nothing but the JSON on standard output, nothing on standard error.
-        assert!(err.trim().is_empty(), "{name}: {err}");
-        let v = json(&out);
-        (v["samples"].clone(), v["shape_factor"].clone())
-    };
-    let plain = run("two_vars.mat");
-    assert_eq!(plain.0, 1500);
-    assert_eq!(run("compressed.mat"), plain);
 }
