@@ -15,6 +15,7 @@ import json
 import sys
 import time
 
+import pin_blas  # noqa: F401  (one BLAS thread unless --default-threads; before NumPy)
 import numpy as np
 from scipy.integrate import solve_ivp
 

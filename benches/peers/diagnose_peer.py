@@ -25,6 +25,7 @@ import os
 import sys
 import time
 
+import pin_blas  # noqa: F401  (one BLAS thread unless --default-threads; before NumPy)
 import numpy as np
 from scipy.ndimage import maximum_filter1d, median_filter
 from scipy.special import gammaincc, gammaln

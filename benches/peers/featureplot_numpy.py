@@ -1,13 +1,14 @@
 """NumPy peer of benches/featureplot.rs: the straightforward feature plot, reshape and mean
 per segment size n, on the same |x| signal (same LCG) of N = 76,800 samples.
 
-Run: OPENBLAS_NUM_THREADS=1 python3 benches/peers/featureplot_numpy.py [--repeat K]
-(the reductions here do not call BLAS; the variable is set for the same conditions as
-the other peers).
+Run: python3 benches/peers/featureplot_numpy.py [--repeat K]
+(BLAS pinned to one thread by pin_blas, as in the other peers; these reductions do not
+call BLAS).
 """
 import sys
 import time
 
+import pin_blas  # noqa: F401  (one BLAS thread unless --default-threads; before NumPy)
 import numpy as np
 
 N = 76_800

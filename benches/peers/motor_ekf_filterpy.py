@@ -16,6 +16,7 @@ Run: python3 benches/peers/motor_ekf_filterpy.py
 """
 import time
 
+import pin_blas  # noqa: F401  (one BLAS thread unless --default-threads; before NumPy)
 import numpy as np
 import filterpy
 from filterpy.kalman import ExtendedKalmanFilter

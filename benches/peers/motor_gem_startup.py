@@ -10,6 +10,7 @@ and checks the Rust model configured with the same machine (N_s = N_r = 1, R_m =
 
 Run: pip install gym-electric-motor; python3 benches/peers/motor_gem_startup.py
 """
+import pin_blas  # noqa: F401  (one BLAS thread unless --default-threads; before NumPy)
 import numpy as np
 import scipy
 from scipy.integrate import solve_ivp

@@ -15,20 +15,16 @@ Run: cargo run --release --example ekf_pendulum_benchmark -- --out target/figure
      python3 benches/peers/pendulum_filterpy.py target/figures/pendulum_run0.csv
 (needs `pip install numpy filterpy`)
 """
-import os
 import sys
-
-if "--default-threads" not in sys.argv:
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = "1"
-
 import time
+
+import pin_blas  # noqa: F401  (before NumPy)
 
 import numpy as np
 import filterpy
 from filterpy.kalman import ExtendedKalmanFilter
 
-args = [a for a in sys.argv[1:] if not a.startswith("--")]
+args = sys.argv[1:]
 data = np.loadtxt(args[0] if args else "target/figures/pendulum_run0.csv", delimiter=",", skiprows=1)
 dt, q, sigma, substeps = 0.01, 0.01, 0.05, 4
 Qc = np.array([[0.0, 0.0], [0.0, q]])
@@ -70,7 +66,7 @@ for t, th, om, y in data:
     nis += float(ekf.y @ np.linalg.solve(ekf.S, ekf.y))
 wall = time.perf_counter() - start
 n = len(data)
-threads = "default threads" if "--default-threads" in sys.argv else "1 BLAS thread"
+threads = pin_blas.describe()
 print(f"filterpy {filterpy.__version__}, numpy {np.__version__} ({threads}): RMSE theta {np.sqrt(se[0] / n):.5f}, "
       f"omega {np.sqrt(se[1] / n):.5f}, mean NEES {nees / n:.4f}, mean NIS {nis / n:.4f}, "
       f"{1e6 * wall / n:.1f} us per step")
