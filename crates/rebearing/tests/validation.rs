@@ -79,6 +79,8 @@ fn steady_ball_loads_match_the_quasi_static_distribution_and_balls_roll_at_ftf()
             }
         }
     }
+    // Achieved (2026-12-18): 1.29 % of Q_max, the balls' residual vibration 30 ms after the
+    // rolling start, which the quasi-static solution has not; asserted to 3 % (2.3×).
     assert!(
         worst <= 0.03 * q_max,
         "largest deviation {worst:.3} N from the quasi-static loads (Q_max {q_max:.2} N)"
