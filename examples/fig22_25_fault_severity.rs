@@ -57,6 +57,7 @@ fn simulate(
 fn main() {
     let opts = ExampleOptions::from_args();
     let duration = if opts.quick { 0.05 } else { 0.3 };
+    let solver = opts.solver();
     let mut panels = Vec::new();
     let mut rows = Vec::new();
     let mut out = Vec::new();
@@ -69,7 +70,7 @@ fn main() {
         let mut peaks = Vec::new();
         let mut level_json = Vec::new();
         for (name, w, h) in LEVELS {
-            let c = simulate(site, w, h, duration, opts.solver());
+            let c = simulate(site, w, h, duration, solver);
             severity = severity.with_series(Series::line(
                 format!("level {name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -93,7 +94,7 @@ fn main() {
         );
         let mut shape_json = Vec::new();
         for (name, w, h) in SHAPES {
-            let c = simulate(site, w, h, duration, opts.solver());
+            let c = simulate(site, w, h, duration, solver);
             shapes = shapes.with_series(Series::line(
                 format!("{name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -126,6 +127,6 @@ fn main() {
         "fig22_25_fault_severity.json",
         &json!({ "duration_s": duration, "faults": out }),
     );
-    println!("solver: {}", opts.solver().name());
+    println!("solver: {}", solver.name());
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -43,9 +43,7 @@ impl ExampleOptions {
             Some(name) => rebearing::Solver::from_name(name).unwrap_or_else(|| {
                 eprintln!(
                     "error: unknown solver '{name}' ({})",
-                    rebearing::Solver::ALL
-                        .map(rebearing::Solver::name)
-                        .join(", ")
+                    rebearing::Solver::names()
                 );
                 std::process::exit(2);
             }),

@@ -350,8 +350,8 @@ fn csv_rows(
     Ok(out)
 }
 
+/// The column of a CSV text (`text` has dropped its byte-order mark).
 fn csv_column(text: &str, path: &Path, column: Option<&str>) -> Result<Recording, InputError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let delimiter = sniff_delimiter(text);
     let decimal_comma = delimiter != Some(b',');
     let rows = csv_rows(path, text, delimiter)?;

@@ -89,7 +89,7 @@ impl SimulateArgs {
             CliError::Usage(format!(
                 "unknown solver '{}' ({})",
                 self.solver,
-                solver_names()
+                Solver::names()
             ))
         })?;
         Ok(BearingScenario {
@@ -209,9 +209,4 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
-}
-
-/// The solvers' names, comma-separated.
-pub fn solver_names() -> String {
-    Solver::ALL.map(Solver::name).join(", ")
 }

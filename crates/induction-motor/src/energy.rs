@@ -73,12 +73,7 @@ impl InductionMotor {
     /// `p`.
     pub fn powers(&self, t: f64, x: &[f64], p: &[f64]) -> Result<MotorPowers, MotorError> {
         self.check_state(x)?;
-        if p.len() != self.n_params() {
-            return Err(MotorError::ParameterLength {
-                expected: self.n_params(),
-                found: p.len(),
-            });
-        }
+        self.check_param_length(p)?;
         let l = self.layout();
         let e = self.evaluate(t, x, p);
         let v = self.supply().voltages(t);

@@ -32,13 +32,8 @@ impl InductionMotor {
         x: &[f64],
         p: &[f64],
     ) -> Result<AnalyticJacobians, MotorError> {
+        self.check_param_length(p)?;
         let l = self.layout();
-        if p.len() != l.len() {
-            return Err(MotorError::ParameterLength {
-                expected: l.len(),
-                found: p.len(),
-            });
-        }
         let same = |f: &dyn Fn(usize) -> usize, n: usize| (1..n).all(|k| p[f(k)] == p[f(0)]);
         if !(same(&|k| l.stator_resistance(k), 3)
             && same(&|k| l.magnetic_resistance(k), 3)

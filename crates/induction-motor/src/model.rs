@@ -195,18 +195,24 @@ impl InductionMotor {
         (self.a, self.b, self.c)
     }
 
-    /// Checks a parameter vector against the layout and the admissible ranges.
-    ///
-    /// # Errors
-    ///
-    /// [`MotorError::ParameterLength`], [`MotorError::InvalidParameter`].
-    pub fn check_params(&self, p: &[f64]) -> Result<(), MotorError> {
+    /// [`MotorError::ParameterLength`] unless `p` has the layout's length.
+    pub(crate) fn check_param_length(&self, p: &[f64]) -> Result<(), MotorError> {
         if p.len() != self.layout.len() {
             return Err(MotorError::ParameterLength {
                 expected: self.layout.len(),
                 found: p.len(),
             });
         }
+        Ok(())
+    }
+
+    /// Checks a parameter vector against the layout and the admissible ranges.
+    ///
+    /// # Errors
+    ///
+    /// [`MotorError::ParameterLength`], [`MotorError::InvalidParameter`].
+    pub fn check_params(&self, p: &[f64]) -> Result<(), MotorError> {
+        self.check_param_length(p)?;
         let mut m = self.params.clone();
         let l = self.layout;
         for k in 0..3 {

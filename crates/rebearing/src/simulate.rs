@@ -54,6 +54,11 @@ impl Solver {
             .find(|s| s.name().eq_ignore_ascii_case(name))
     }
 
+    /// Every solver's name, comma-separated (for messages about an unknown name).
+    pub fn names() -> String {
+        Self::ALL.map(Solver::name).join(", ")
+    }
+
     /// The solver's name in the CLI and the JSON metadata.
     pub fn name(self) -> &'static str {
         match self {
