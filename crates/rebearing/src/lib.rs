@@ -67,6 +67,7 @@ pub mod lanes;
 pub mod load_distribution;
 pub mod simulate;
 pub mod stiff_split;
+pub mod structure;
 pub mod traction;
 pub mod vectorized_rhs;
 
