@@ -262,6 +262,14 @@ impl BearingScenario {
                 "columns": ["t", "accel_v", "accel_h"],
                 "units": "s, m/s^2, m/s^2",
             },
+            "structure": self.options.structure.map(|s| json!({
+                "measured_at": "housing (accel_v, accel_h are the housing's acceleration)",
+                "vertical": chain_json(&s.vertical),
+                "horizontal": chain_json(&s.horizontal),
+                "imbalance_kg_m": s.rotor.imbalance_kg_m,
+                "misalignment_1x_n": s.rotor.misalignment_1x_n,
+                "misalignment_2x_n": s.rotor.misalignment_2x_n,
+            })),
             "solver": {
                 "method": self.options.solver.name(),
                 "rtol": self.options.rtol,
@@ -275,6 +283,18 @@ impl BearingScenario {
                 / run.wall_time_s.max(1e-12),
         })
     }
+}
+
+/// A housing chain's parameters and modes for the metadata.
+fn chain_json(c: &rebearing::structure::HousingChain) -> serde_json::Value {
+    json!({
+        "housing_mass_kg": c.housing_mass_kg,
+        "frame_mass_kg": c.frame_mass_kg,
+        "housing_stiffness_n_m": c.housing_stiffness_n_m,
+        "frame_stiffness_n_m": c.frame_stiffness_n_m,
+        "natural_frequencies_hz": c.natural_frequencies_hz(),
+        "damping_ratios": c.damping_ratios(),
+    })
 }
 
 /// Writes `t, accel_v, accel_h` (s, m/s², m/s²) as CSV with a header.

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use bondgraph_core::integrate::{Control, Observer, Stats};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use machdiag::bearing::{SimulationOptions, Solver};
+use machdiag::bearing::{MachineStructure, SimulationOptions, Solver};
 use machdiag::simulation::{write_csv, write_wav, BearingScenario, FaultSite, FaultSpec};
 
 use super::{write_file, CliError};
@@ -51,6 +51,12 @@ pub struct SimulateArgs {
     /// docs/BEARING_MODEL.md.
     #[arg(long, default_value = "lawson-ssprk43")]
     pub solver: String,
+    /// Machine structure the housing sits on: none (a rigid foundation: the outer ring's
+    /// acceleration is recorded) or rig (the dissertation's test rig: housing and frame
+    /// modes at 480 and 2100 Hz from its hammer test, rotor imbalance and misalignment; the
+    /// housing's acceleration is recorded). See docs/BEARING_MODEL.md.
+    #[arg(long, default_value = "none")]
+    pub structure: String,
     /// Relative tolerance.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
@@ -92,6 +98,15 @@ impl SimulateArgs {
                 Solver::names()
             ))
         })?;
+        let structure = match self.structure.to_ascii_lowercase().as_str() {
+            "none" => None,
+            "rig" => Some(MachineStructure::rig()),
+            other => {
+                return Err(CliError::Usage(format!(
+                    "unknown structure '{other}' (none, rig)"
+                )))
+            }
+        };
         Ok(BearingScenario {
             bearing: self.bearing.clone(),
             faults,
@@ -105,6 +120,7 @@ impl SimulateArgs {
                 rtol: self.rtol,
                 atol_scale: self.atol_scale,
                 solver,
+                structure,
             },
         })
     }

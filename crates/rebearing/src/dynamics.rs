@@ -839,6 +839,16 @@ impl<T: TractionLaw> BearingModel<T> {
         y[3] = x[o];
     }
 
+    /// The force the outer ring exerts on its seat through the housing spring and damper
+    /// (vertical, horizontal) (N; up and towards +x positive): k x_o + c ẋ_o, the static
+    /// load included.
+    pub fn housing_force(&self, x: &[f64]) -> (f64, f64) {
+        let o = self.outer_index();
+        let (kv, kh) = self.config.housing_stiffness_n_m;
+        let (cv, ch) = self.config.housing_damping_n_s_m;
+        (kv * x[o + 1] + cv * x[o + 3], kh * x[o] + ch * x[o + 2])
+    }
+
     /// The rings' derivatives from the balls' total forces on them, `fi` on the inner and
     /// `fo` on the outer ring; returns the outer ring's acceleration (vertical, horizontal).
     #[inline]

@@ -9,6 +9,7 @@ use bondgraph_core::{CoreError, System};
 use crate::dynamics::BearingModel;
 use crate::error::BearingError;
 use crate::stiff_split::{BearingOde, HousingLinearPart};
+use crate::structure::{ChainStepper, MachineStructure};
 use crate::traction::TractionLaw;
 use crate::vectorized_rhs::VectorizedOde;
 
@@ -86,6 +87,12 @@ pub struct SimulationOptions {
     pub atol_scale: f64,
     /// The integrator.
     pub solver: Solver,
+    /// The machine structure the housing sits on, or `None` for a rigid foundation
+    /// ([`crate::structure`]). With one, `accel_v` and `accel_h` are the housing's
+    /// acceleration (where the accelerometer sits) under the outer ring's force and the
+    /// rotor's, and the outer ring's own acceleration moves to `ring_accel_v`,
+    /// `ring_accel_h`; the forces on the housing are `housing_force_v`, `housing_force_h`.
+    pub structure: Option<MachineStructure>,
 }
 
 impl Default for SimulationOptions {
@@ -99,6 +106,7 @@ impl Default for SimulationOptions {
             rtol: 1e-6,
             atol_scale: 1.0,
             solver: Solver::LawsonSsprk43,
+            structure: None,
         }
     }
 }
@@ -194,17 +202,26 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     let grid = SampleGrid::uniform(t0, options.fs, n).map_err(integration)?;
     let t_end = t0 + (n - 1) as f64 / options.fs;
     // The samples' outputs by the vectorised evaluation, like the right-hand side.
-    let mut rec = OutputRecorder::with_output(model, &p, n, |m, _t, x, p, y| {
-        // The recorder hands the model's own state, parameter and output lengths.
-        let _ = m.output_f64(x, p, y);
-    })
-    .map_err(integration)?;
+    if let Some(s) = &options.structure {
+        s.validate()?;
+    }
+    let mut rec = ForceRecorder {
+        outputs: OutputRecorder::with_output(model, &p, n, |m, _t, x, p, y| {
+            // The recorder hands the model's own state, parameter and output lengths.
+            let _ = m.output_f64(x, p, y);
+        })
+        .map_err(integration)?,
+        forces: options
+            .structure
+            .as_ref()
+            .map(|_| (model, Vec::with_capacity(2 * n))),
+    };
     let mut stats = Stats::default();
     let mut run = |x: &mut Vec<f64>,
                    from: f64,
                    to: f64,
                    grid: &SampleGrid,
-                   rec: Option<&mut OutputRecorder<'_, BearingModel<T>>>|
+                   rec: Option<&mut ForceRecorder<'_, T>>|
      -> Result<Outcome, CoreError> {
         let mut none = NoSamples;
         let mut both = Both(
@@ -251,17 +268,101 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     stats.rhs_evaluations += out.stats.rhs_evaluations;
     stats.samples = out.stats.samples;
     stats.last_step = out.stats.last_step;
-    let (mut times, outputs) = rec.into_parts();
+    let forces = rec.forces.map(|(_, f)| f);
+    let (mut times, mut outputs) = rec.outputs.into_parts();
+    let mut names = model.output_names();
+    if let (Some(structure), Some(forces)) = (&options.structure, forces) {
+        (outputs, names) =
+            with_structure(structure, model, options, &times, outputs, names, &forces)?;
+    }
     for t in &mut times {
         *t -= t0;
     }
     Ok(Simulation {
         times,
         outputs,
-        names: model.output_names(),
+        names,
         final_state: x,
         stats,
     })
+}
+
+/// Records the model's outputs and, with a structure, the outer ring's force on the
+/// housing (vertical, horizontal) at each sample.
+struct ForceRecorder<'a, T> {
+    outputs: OutputRecorder<'a, BearingModel<T>>,
+    forces: Option<(&'a BearingModel<T>, Vec<f64>)>,
+}
+
+impl<T: TractionLaw> Observer for ForceRecorder<'_, T> {
+    fn on_sample(&mut self, i: usize, t: f64, x: &[f64]) -> bondgraph_core::integrate::Control {
+        if let Some((model, forces)) = &mut self.forces {
+            let f = model.housing_force(x);
+            forces.extend_from_slice(&[f.0, f.1]);
+        }
+        self.outputs.on_sample(i, t, x)
+    }
+}
+
+/// The housing's response to the ring's and the rotor's forces: `accel_v`, `accel_h`
+/// replaced by the housing's acceleration, the ring's own and the forces appended.
+#[allow(clippy::too_many_arguments)]
+fn with_structure<T: TractionLaw>(
+    structure: &MachineStructure,
+    model: &BearingModel<T>,
+    options: &SimulationOptions,
+    times: &[f64],
+    outputs: Vec<f64>,
+    mut names: Vec<String>,
+    ring_forces: &[f64],
+) -> Result<(Vec<f64>, Vec<String>), BearingError> {
+    let m = names.len();
+    let samples = times.len();
+    let shaft_hz = model.config().shaft_hz;
+    // Total force on the housing per direction (vertical, horizontal), the rotor's added.
+    let total = |i: usize| {
+        let rotor = structure.rotor.force(shaft_hz, times[i]);
+        (
+            ring_forces[2 * i] + rotor.0,
+            ring_forces[2 * i + 1] + rotor.1,
+        )
+    };
+    let mut result = Vec::with_capacity(samples * (m + 4));
+    let mut steppers = match samples {
+        0 => None,
+        _ => {
+            let f0 = total(0);
+            Some((
+                ChainStepper::new(&structure.vertical, options.fs, f0.0)?,
+                ChainStepper::new(&structure.horizontal, options.fs, f0.1)?,
+            ))
+        }
+    };
+    for i in 0..samples {
+        let row = &outputs[i * m..(i + 1) * m];
+        let f = total(i);
+        let Some((v, h)) = steppers.as_mut() else {
+            break;
+        };
+        if i > 0 {
+            v.step(f.0);
+            h.step(f.1);
+        }
+        result.push(v.output().0);
+        result.push(h.output().0);
+        result.extend_from_slice(&row[2..]);
+        result.extend_from_slice(&[row[0], row[1], f.0, f.1]);
+    }
+    names.extend(
+        [
+            "ring_accel_v",
+            "ring_accel_h",
+            "housing_force_v",
+            "housing_force_h",
+        ]
+        .map(String::from),
+    );
+    Ok((result, names))
 }
 
 /// Forwards samples to the first observer and steps to the second.

@@ -166,8 +166,14 @@ impl HousingChain {
     pub fn validate(&self) -> Result<(), BearingError> {
         positive("housing mass (kg)", self.housing_mass_kg)?;
         positive("frame mass (kg)", self.frame_mass_kg)?;
-        positive("housing-to-frame stiffness (N/m)", self.housing_stiffness_n_m)?;
-        positive("frame-to-foundation stiffness (N/m)", self.frame_stiffness_n_m)?;
+        positive(
+            "housing-to-frame stiffness (N/m)",
+            self.housing_stiffness_n_m,
+        )?;
+        positive(
+            "frame-to-foundation stiffness (N/m)",
+            self.frame_stiffness_n_m,
+        )?;
         for (name, v) in [
             ("Rayleigh mass coefficient α (1/s)", self.rayleigh_alpha),
             ("Rayleigh stiffness coefficient β (s)", self.rayleigh_beta),
@@ -508,7 +514,9 @@ impl System for StructureSystem {
 /// # Errors
 ///
 /// The bond graph's compile errors (none for a valid chain).
-pub fn housing_chain_bond_graph(chain: &HousingChain) -> Result<BondGraphModel<NoLaw>, BearingError> {
+pub fn housing_chain_bond_graph(
+    chain: &HousingChain,
+) -> Result<BondGraphModel<NoLaw>, BearingError> {
     chain.validate()?;
     let c = chain;
     let mut g: BondGraph = BondGraph::new();

@@ -32,7 +32,11 @@ fn natural_frequencies_match_the_eigenvalues_and_the_hammer_test() {
     let (k1, k2) = (c.housing_stiffness_n_m, c.frame_stiffness_n_m);
     let s = Matrix2::new(m1.sqrt().recip(), 0.0, 0.0, m2.sqrt().recip());
     let k = Matrix2::new(k1, -k1, -k1, k1 + k2);
-    let mut w2: Vec<f64> = (s * k * s).symmetric_eigenvalues().iter().copied().collect();
+    let mut w2: Vec<f64> = (s * k * s)
+        .symmetric_eigenvalues()
+        .iter()
+        .copied()
+        .collect();
     w2.sort_by(f64::total_cmp);
     for (got, w2) in f.iter().zip(w2) {
         let want = w2.sqrt() / std::f64::consts::TAU;
@@ -59,7 +63,7 @@ fn damping_ratios_match_the_state_matrix_eigenvalues() {
     assert_eq!(eig.len(), 2);
     for ((f, z), (want_f, want_z)) in eig.iter().zip([(480.0, 0.02), (2100.0, 0.05)]) {
         // The general eigen-solver on this badly scaled matrix (entries 1 to 1e8) is good to
-    // a few 1e-9: that bounds the agreement.
+        // a few 1e-9: that bounds the agreement.
         assert!((f / want_f - 1.0).abs() < 1e-8, "{f} vs {want_f}");
         assert!((z / want_z - 1.0).abs() < 1e-8, "{z} vs {want_z}");
     }
@@ -91,7 +95,11 @@ fn stepper_matches_scipy_lsim() {
     for (i, want) in peer {
         // Both exact for the interpolated force: round-off of the exponentials, relative
         // to the signal's scale (≈ 50 m/s²).
-        assert!((y[i] - want).abs() < 1e-9 * 50.0, "sample {i}: {} vs {want}", y[i]);
+        assert!(
+            (y[i] - want).abs() < 1e-9 * 50.0,
+            "sample {i}: {} vs {want}",
+            y[i]
+        );
     }
 }
 
@@ -162,7 +170,9 @@ fn bond_graph_is_the_hand_written_chain() {
     let (m1, m2) = (chain.housing_mass_kg, chain.frame_mass_kg);
     let mut seed = 12345u64;
     let mut rnd = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     for _ in 0..50 {
@@ -179,7 +189,10 @@ fn bond_graph_is_the_hand_written_chain() {
         let mapped = [dx[0] - dx[1], dx[1], m1 * dx[2], m2 * dx[3]];
         let want = [dz[2], dz[3], dz[0], dz[1]];
         for (a, b) in mapped.iter().zip(want) {
-            assert!((a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300, "{a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300,
+                "{a} vs {b}"
+            );
         }
     }
 }
@@ -211,7 +224,10 @@ fn steady_sine_amplitude_is_the_accelerance() {
     let x = std::f64::consts::PI * f0 / fs;
     let want = chain.accelerance(f0).norm() * (x.sin() / x).powi(2);
     // Achieved 2.7e-4 (the aliased remainder).
-    assert!((amplitude / want - 1.0).abs() < 1e-3, "{amplitude} vs {want}");
+    assert!(
+        (amplitude / want - 1.0).abs() < 1e-3,
+        "{amplitude} vs {want}"
+    );
 }
 
 #[test]
@@ -231,7 +247,10 @@ fn bad_structures_are_typed_errors() {
         HousingChain::from_modes(100.0, 1.0, 480.0, 2100.0, 0.03, 0.03),
     ];
     for r in bad {
-        assert!(matches!(r, Err(BearingError::InvalidOperatingPoint { .. })), "{r:?}");
+        assert!(
+            matches!(r, Err(BearingError::InvalidOperatingPoint { .. })),
+            "{r:?}"
+        );
     }
     // Damping rising too slowly with frequency needs a negative β.
     assert!(matches!(
@@ -244,4 +263,44 @@ fn bad_structures_are_typed_errors() {
     c.rayleigh_beta = -1.0;
     assert!(c.validate().is_err());
     assert!(housing_response(&rig(), 1e4, &[]).unwrap().is_empty());
+}
+
+#[test]
+fn simulated_housing_carries_the_load_and_the_weights() {
+    // A healthy bearing on the rig's structure for 20 ms: the mean force on the housing is
+    // the radial load plus the weights of the rings and balls (a static balance, with
+    // the dynamic part a few per cent at most), and the records gain their channels.
+    use rebearing::SimulationOptions;
+    use rebearing::{simulate, BearingGeometry, BearingModel, BearingModelConfig};
+    let g = BearingGeometry::mb_er16k();
+    let c = BearingModelConfig::table_1(&g);
+    let weights = 9.81 * (c.inner_mass_kg + c.outer_mass_kg + 9.0 * g.ball_mass_kg());
+    let model = BearingModel::new(g, c).unwrap();
+    let options = SimulationOptions {
+        duration_s: 0.02,
+        settle_s: 0.02,
+        structure: Some(MachineStructure {
+            rotor: rebearing::RotorExcitation::NONE,
+            ..MachineStructure::rig()
+        }),
+        ..SimulationOptions::default()
+    };
+    let sim = simulate(&model, &options, &mut ()).unwrap();
+    let f = sim.channel("housing_force_v").unwrap();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    let want = -(110.0 + weights);
+    assert!((mean / want - 1.0).abs() < 0.01, "{mean} vs {want}");
+    assert!(sim.channel("ring_accel_v").is_some() && sim.channel("accel_v").is_some());
+    // Without the structure the channels are the model's own.
+    let plain = simulate(
+        &model,
+        &SimulationOptions {
+            structure: None,
+            ..options
+        },
+        &mut (),
+    )
+    .unwrap();
+    assert!(plain.channel("housing_force_v").is_none());
+    assert_eq!(plain.channel("accel_v"), sim.channel("ring_accel_v"));
 }
