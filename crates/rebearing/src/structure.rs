@@ -27,8 +27,7 @@
 //! The coupling is one-way: the structure moves under the bearing's force, the bearing
 //! does not feel the structure's motion. That is exact to the ratio of the housing's
 //! vibratory displacement to the contacts' deflection — at 10 m/s² and 2100 Hz the housing
-//! moves 0.06 µm against contact deflections of several µm, a 1 % effect on the contact
-//! forces (docs/BEARING_MODEL.md).
+//! moves a/ω² = 0.06 µm against micrometre contact deflections (docs/BEARING_MODEL.md).
 //!
 //! # Discretisation
 //!
