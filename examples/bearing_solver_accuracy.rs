@@ -13,11 +13,18 @@
 //! shows the reference's own error. Wall time is per simulated second, one core (this
 //! machine's timings drift; criterion's `cargo bench --bench bearing` is the measurement).
 //!
+//! A second table shows what bounds the default solver's step: the same runs with the
+//! traction curve's slope divided by 100 (a diagnostic, not a model — the slip modes'
+//! stiffness removed). Where the step count does not change, accuracy binds; where it
+//! falls, the slip modes' stability does.
+//!
 //! `cargo run --release --example bearing_solver_accuracy [-- --out DIR --quick]`
 
 use std::time::Instant;
 
-use machdiag::bearing::{simulate, BearingModel, SimulationOptions, Solver};
+use machdiag::bearing::traction::{slide_to_roll, TractionLaw};
+use machdiag::bearing::{simulate, BearingModel, BoundaryLubrication, SimulationOptions, Solver};
+use machdiag::core::Scalar;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite, FaultSpec};
@@ -34,7 +41,24 @@ struct Run {
     evaluations: usize,
 }
 
-fn run(model: &BearingModel, settle: f64, record: f64, options: SimulationOptions) -> Run {
+/// Eq. 13's curve at a hundredth of the slide-to-roll ratio: the same peak traction at 100
+/// times the slip, so the slip modes are 100 times less stiff.
+#[derive(Debug, Clone, Copy)]
+struct SoftTraction;
+
+impl TractionLaw for SoftTraction {
+    fn coefficient<S: Scalar>(&self, u1: S, u2: S) -> S {
+        let floor = BoundaryLubrication::default().min_rolling_speed;
+        BoundaryLubrication::curve(slide_to_roll(u1, u2, floor) * 0.01)
+    }
+}
+
+fn run<T: TractionLaw>(
+    model: &BearingModel<T>,
+    settle: f64,
+    record: f64,
+    options: SimulationOptions,
+) -> Run {
     let options = SimulationOptions {
         duration_s: record,
         settle_s: settle,
@@ -183,6 +207,43 @@ fn main() {
         WINDOW_S * 1e3,
         loudest
     );
+    // What bounds the step: the slip modes' stiffness removed.
+    let soft = BearingModel::with_traction(
+        model.geometry().clone(),
+        model.config().clone(),
+        SoftTraction,
+    )
+    .expect("model");
+    let mut bound_rows = Vec::new();
+    let mut bounds = Vec::new();
+    for atol_scale in [1.0, 3.0, 10.0] {
+        let options = SimulationOptions {
+            solver: Solver::LawsonSsprk43,
+            atol_scale,
+            ..SimulationOptions::default()
+        };
+        let a = run(&model, settle, record, options.clone());
+        let b = run(&soft, settle, record, options);
+        bound_rows.push(vec![
+            format!("{atol_scale}"),
+            format!("{} / {}", a.steps, a.rejected),
+            format!("{} / {}", b.steps, b.rejected),
+            format!("{:.2}", a.evaluations as f64 / b.evaluations.max(1) as f64),
+        ]);
+        bounds.push(json!({"atol_scale": atol_scale,
+            "model": {"steps": a.steps, "rejected": a.rejected, "rhs_evaluations": a.evaluations},
+            "slope_over_100": {"steps": b.steps, "rejected": b.rejected, "rhs_evaluations": b.evaluations}}));
+    }
+    println!("\nLawson SSPRK(4,3), rtol 1e-6: what bounds the step");
+    print_table(
+        &[
+            "atol ×",
+            "steps / rejected",
+            "traction slope ÷ 100: steps / rejected",
+            "evaluations ratio",
+        ],
+        &bound_rows,
+    );
     let plot = LinePlot::new(
         "bearing integrators: worst impact-window error against cost",
         "wall time per simulated second (s)",
@@ -199,6 +260,7 @@ fn main() {
                 "wall_s_per_simulated_s": reference.seconds_per_second},
             "loudest_window_rms_m_s2": loudest,
             "runs": results,
+            "step_bound": bounds,
         }),
     );
     println!("wrote {} and {}", svg.display(), json.display());
