@@ -246,6 +246,13 @@ impl BearingScenario {
                 "diametral_clearance_mm": g.diametral_clearance_m() * 1e3,
             },
             "operating_point": { "speed_hz": self.speed_hz, "load_n": self.load_n },
+            "bodies": {
+                "inner_ring_mass_kg": run.model.config().inner_mass_kg,
+                "outer_ring_mass_kg": run.model.config().outer_mass_kg,
+                "ball_mass_kg": g.ball_mass_kg(),
+                "housing_stiffness_n_m": run.model.config().housing_stiffness_n_m.0,
+                "housing_damping_n_s_m": run.model.config().housing_damping_n_s_m.0,
+            },
             "fault_frequencies_hz": freqs.map(|f| json!({
                 "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz, "ball": f.ball_fault_hz,
                 "ball_spin": f.bsf_hz, "ftf": f.ftf_hz, "shaft": f.shaft_hz,

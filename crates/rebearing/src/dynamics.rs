@@ -44,7 +44,9 @@ pub struct BearingModelConfig {
     pub shaft_hz: f64,
     /// Radial load on the inner ring (N, downwards).
     pub radial_load_n: f64,
-    /// Inner-ring and shaft mass carried by the bearing (kg).
+    /// Mass moving with the inner ring (kg): the ring, plus whatever share of the shaft and
+    /// rotor the bearing carries. [`BearingModelConfig::table_1`] puts the ring alone
+    /// (Table 1 gives no shaft mass); see docs/BEARING_MODEL.md, "Parameters".
     pub inner_mass_kg: f64,
     /// Outer-ring mass (kg).
     pub outer_mass_kg: f64,
