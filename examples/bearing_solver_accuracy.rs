@@ -208,12 +208,8 @@ fn main() {
         loudest
     );
     // What bounds the step: the slip modes' stiffness removed.
-    let soft = BearingModel::with_traction(
-        model.geometry().clone(),
-        model.config().clone(),
-        SoftTraction,
-    )
-    .expect("model");
+    let soft = BearingModel::with_traction(*model.geometry(), model.config().clone(), SoftTraction)
+        .expect("model");
     let mut bound_rows = Vec::new();
     let mut bounds = Vec::new();
     for atol_scale in [1.0, 3.0, 10.0] {
