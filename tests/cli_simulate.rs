@@ -102,6 +102,10 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
         base.iter().copied().chain(extra.iter().copied()).collect()
     };
     assert_fails(&with(&["--fault", "cage"]), "unknown fault 'cage'");
+    assert_fails(
+        &with(&["--structure", "granite"]),
+        "unknown structure 'granite'",
+    );
     assert_fails(&with(&["--bearing", "nu-206"]), "unknown bearing");
     assert_fails(&with(&["--speed-hz", "0"]), "shaft speed");
     assert_fails(&with(&["--fs=-5"]), "sampling rate");
@@ -113,4 +117,53 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
         &["simulate", "--quiet", "--out", "signal.txt"],
         "--out must end in .csv or .wav",
     );
+}
+
+#[test]
+fn structure_rig_records_the_housing_and_says_so() {
+    let csv = temp("rig.csv");
+    let path = csv.display().to_string();
+    let (code, _, err) = machdiag(&[
+        "simulate",
+        "--duration-s",
+        "0.01",
+        "--settle-s",
+        "0.005",
+        "--structure",
+        "rig",
+        "--out",
+        &path,
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(csv.with_extension("json")).unwrap())
+            .unwrap();
+    // The dissertation's hammer-test frequencies (§3.3), in both directions.
+    for dir in ["vertical", "horizontal"] {
+        let f = &meta["structure"][dir]["natural_frequencies_hz"];
+        assert!((f[0].as_f64().unwrap() - 480.0).abs() < 1e-6, "{f}");
+        assert!((f[1].as_f64().unwrap() - 2100.0).abs() < 1e-6, "{f}");
+    }
+    // Without the option there is none.
+    let plain = temp("plain.csv");
+    let p = plain.display().to_string();
+    let (code, _, err) = machdiag(&[
+        "simulate",
+        "--duration-s",
+        "0.005",
+        "--settle-s",
+        "0",
+        "--out",
+        &p,
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(plain.with_extension("json")).unwrap())
+            .unwrap();
+    assert!(meta["structure"].is_null());
+    // Table 1's steel ball: π/6 d³ ρ with d = 7.94 mm, ρ = 7750 kg/m³.
+    let ball = std::f64::consts::PI / 6.0 * 7.94e-3f64.powi(3) * 7750.0;
+    assert!((meta["bodies"]["ball_mass_kg"].as_f64().unwrap() / ball - 1.0).abs() < 1e-12);
 }
