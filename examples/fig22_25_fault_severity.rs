@@ -5,7 +5,9 @@
 //! largest impact of each case; the JSON has the peak and RMS accelerations and whether the
 //! peak grows with the level.
 //!
-//! `cargo run --release --example fig22_25_fault_severity [-- --out DIR --quick --solver NAME]`
+//! `cargo run --release --example fig22_25_fault_severity [-- --out DIR --quick --solver NAME
+//! --shaft-mass-kg M --structure rig]` (M: the shaft's share carried with the inner ring,
+//! default 0; `rig`: the housing on the machine structure, its acceleration recorded)
 
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
@@ -31,8 +33,12 @@ fn simulate(
     depth_mm: f64,
     duration: f64,
     solver: machdiag::bearing::Solver,
+    shaft_mass_kg: f64,
+    structure: Option<machdiag::bearing::MachineStructure>,
 ) -> Case {
     let mut scenario = BearingScenario::with_fault(site, width_mm, depth_mm, 0.0);
+    scenario.shaft_mass_kg = shaft_mass_kg;
+    scenario.options.structure = structure;
     scenario.options.duration_s = duration;
     scenario.options.solver = solver;
     let run = scenario.run(&mut ()).expect("simulation runs");
@@ -58,6 +64,8 @@ fn main() {
     let opts = ExampleOptions::from_args();
     let duration = if opts.quick { 0.05 } else { 0.3 };
     let solver = opts.solver();
+    let shaft = opts.shaft_mass_kg.unwrap_or(0.0);
+    let structure = opts.structure();
     let mut panels = Vec::new();
     let mut rows = Vec::new();
     let mut out = Vec::new();
@@ -70,7 +78,7 @@ fn main() {
         let mut peaks = Vec::new();
         let mut level_json = Vec::new();
         for (name, w, h) in LEVELS {
-            let c = simulate(site, w, h, duration, solver);
+            let c = simulate(site, w, h, duration, solver, shaft, structure);
             severity = severity.with_series(Series::line(
                 format!("level {name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -94,7 +102,7 @@ fn main() {
         );
         let mut shape_json = Vec::new();
         for (name, w, h) in SHAPES {
-            let c = simulate(site, w, h, duration, solver);
+            let c = simulate(site, w, h, duration, solver, shaft, structure);
             shapes = shapes.with_series(Series::line(
                 format!("{name}: {w} × {h} mm"),
                 c.window.0.clone(),
@@ -125,8 +133,18 @@ fn main() {
     write_svg(&svg, &panels, 2, (700, 420)).expect("figure");
     let json = opts.write_json(
         "fig22_25_fault_severity.json",
-        &json!({ "duration_s": duration, "faults": out }),
+        &json!({ "duration_s": duration, "shaft_mass_kg": shaft, "solver": solver.name(),
+            "structure": if structure.is_some() { "rig" } else { "none" },
+            "faults": out }),
     );
-    println!("solver: {}", solver.name());
+    println!(
+        "solver: {}; shaft mass carried with the inner ring: {shaft} kg; structure: {}",
+        solver.name(),
+        if structure.is_some() {
+            "rig (housing acceleration)"
+        } else {
+            "none"
+        }
+    );
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -21,6 +21,14 @@ pub struct ExampleOptions {
     /// dopri5, imex; default lawson-ssprk43).
     #[arg(long)]
     pub solver: Option<String>,
+    /// Examples that simulate the bearing: the mass carried with the inner ring beyond the
+    /// ring, the bearing's share of the shaft and rotor (kg; default 0, Table 1's ring alone).
+    #[arg(long)]
+    pub shaft_mass_kg: Option<f64>,
+    /// Examples that simulate the bearing: the machine structure under the housing (none,
+    /// rig; default none).
+    #[arg(long)]
+    pub structure: Option<String>,
 }
 
 impl ExampleOptions {
@@ -47,6 +55,24 @@ impl ExampleOptions {
                 );
                 std::process::exit(2);
             }),
+        }
+    }
+
+    /// The machine structure `--structure` names (none when absent); exits with a one-line
+    /// message and code 2 for an unknown name.
+    pub fn structure(&self) -> Option<rebearing::MachineStructure> {
+        match self
+            .structure
+            .as_deref()
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            None | Some("none") => None,
+            Some("rig") => Some(rebearing::MachineStructure::rig()),
+            Some(other) => {
+                eprintln!("error: unknown structure '{other}' (none, rig)");
+                std::process::exit(2);
+            }
         }
     }
 

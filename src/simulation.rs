@@ -85,6 +85,10 @@ pub struct BearingScenario {
     pub load_n: f64,
     /// Diametral clearance (mm; negative: preload).
     pub clearance_mm: f64,
+    /// Mass carried with the inner ring beyond the ring itself: the bearing's share of the
+    /// shaft and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load
+    /// on the bearing.
+    pub shaft_mass_kg: f64,
     /// What to integrate and record.
     pub options: SimulationOptions,
 }
@@ -98,6 +102,7 @@ impl Default for BearingScenario {
             speed_hz: 35.0,
             load_n: 110.0,
             clearance_mm: 0.0,
+            shaft_mass_kg: 0.0,
             options: SimulationOptions {
                 duration_s: 1.0,
                 ..SimulationOptions::default()
@@ -184,6 +189,14 @@ impl BearingScenario {
         let mut config = BearingModelConfig::table_1(&g);
         config.shaft_hz = self.speed_hz;
         config.radial_load_n = self.load_n;
+        if !(self.shaft_mass_kg.is_finite() && self.shaft_mass_kg >= 0.0) {
+            return Err(BearingError::InvalidOperatingPoint {
+                name: "shaft mass carried by the bearing (kg)",
+                value: self.shaft_mass_kg,
+                range: "[0, ∞)",
+            });
+        }
+        config.inner_mass_kg += self.shaft_mass_kg;
         for f in &self.faults {
             if !f.location_deg.is_finite() {
                 return Err(BearingError::InvalidOperatingPoint {
@@ -245,7 +258,10 @@ impl BearingScenario {
                 "outer_raceway_diameter_mm": g.outer_raceway_diameter_m() * 1e3,
                 "diametral_clearance_mm": g.diametral_clearance_m() * 1e3,
             },
-            "operating_point": { "speed_hz": self.speed_hz, "load_n": self.load_n },
+            "operating_point": {
+                "speed_hz": self.speed_hz, "load_n": self.load_n,
+                "shaft_mass_kg": self.shaft_mass_kg,
+            },
             "bodies": {
                 "inner_ring_mass_kg": run.model.config().inner_mass_kg,
                 "outer_ring_mass_kg": run.model.config().outer_mass_kg,

@@ -37,6 +37,10 @@ pub struct SimulateArgs {
     /// Diametral clearance (mm; negative: preload).
     #[arg(long, default_value_t = 0.0)]
     pub clearance_mm: f64,
+    /// Mass carried with the inner ring beyond the ring: the bearing's share of the shaft
+    /// and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load.
+    #[arg(long, default_value_t = 0.0)]
+    pub shaft_mass_kg: f64,
     /// Recorded duration (s).
     #[arg(long, default_value_t = 1.0)]
     pub duration_s: f64,
@@ -113,6 +117,7 @@ impl SimulateArgs {
             speed_hz: self.speed_hz,
             load_n: self.load_n,
             clearance_mm: self.clearance_mm,
+            shaft_mass_kg: self.shaft_mass_kg,
             options: SimulationOptions {
                 duration_s: self.duration_s,
                 fs: self.fs,
