@@ -32,7 +32,9 @@ use crate::error::BearingError;
 use crate::fault::{Fault, FaultLocation};
 use crate::geometry::BearingGeometry;
 use crate::hertz::HertzContact;
+use crate::roughness::{Roughness, SurfaceProfile};
 use crate::traction::{BoundaryLubrication, TractionLaw};
+use std::sync::Arc;
 
 /// Standard gravity (m/s²).
 pub(crate) const G: f64 = 9.81;
@@ -58,6 +60,8 @@ pub struct BearingModelConfig {
     pub contact_damping_s: f64,
     /// Localized faults.
     pub faults: Vec<Fault>,
+    /// Rough surfaces (distributed roughness, [`crate::roughness`]), alone or with faults.
+    pub roughness: Vec<Roughness>,
     /// Include gravity on every body.
     pub gravity: bool,
 }
@@ -88,6 +92,7 @@ impl BearingModelConfig {
             housing_damping_n_s_m: (c, c),
             contact_damping_s: 1e-5,
             faults: Vec::new(),
+            roughness: Vec::new(),
             gravity: true,
         }
     }
@@ -208,40 +213,100 @@ impl PlacedFault {
     }
 }
 
+/// The dents and the roughness of one surface.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Surface {
+    pub dents: Vec<PlacedFault>,
+    pub rough: Option<Arc<SurfaceProfile>>,
+}
+
+impl Surface {
+    /// Neither dent nor roughness.
+    pub fn is_empty(&self) -> bool {
+        self.dents.is_empty() && self.rough.is_none()
+    }
+
+    /// How far the surface lies below its nominal radius at a contact in direction `n` on a
+    /// body turned by `turn` (m): the deepest dent's drop less the roughness height there.
+    #[inline]
+    pub fn drop<S: Scalar>(&self, n: (S, S), turn: (S, S), r_ball: f64) -> S {
+        let mut drop = deepest(&self.dents, n, turn, r_ball);
+        if let Some(profile) = &self.rough {
+            // The contact's direction in the body's frame: n turned back by θ.
+            let x = n.0 * turn.0 + n.1 * turn.1;
+            let y = n.1 * turn.0 - n.0 * turn.1;
+            drop = drop - profile.height(y.atan2(x));
+        }
+        drop
+    }
+}
+
 /// The faults sorted by the body they sit on.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PlacedFaults {
-    pub inner: Vec<PlacedFault>,
-    pub outer: Vec<PlacedFault>,
+    pub inner: Surface,
+    pub outer: Surface,
     /// Per ball.
-    pub balls: Vec<Vec<PlacedFault>>,
+    pub balls: Vec<Surface>,
 }
 
 impl PlacedFaults {
     /// No fault anywhere.
     pub fn is_empty(&self) -> bool {
-        self.inner.is_empty() && self.outer.is_empty() && self.balls.iter().all(Vec::is_empty)
+        self.inner.is_empty() && self.outer.is_empty() && self.balls.iter().all(Surface::is_empty)
     }
 
-    fn new(faults: &[Fault], g: &BearingGeometry) -> Self {
+    fn new(
+        faults: &[Fault],
+        roughness: &[Roughness],
+        g: &BearingGeometry,
+    ) -> Result<Self, BearingError> {
         let mut p = Self {
-            balls: vec![Vec::new(); g.balls()],
+            balls: vec![Surface::default(); g.balls()],
             ..Self::default()
         };
+        for r in roughness {
+            let (surface, radius) = match r.location {
+                FaultLocation::InnerRace => (&mut p.inner, g.inner_raceway_diameter_m() / 2.0),
+                FaultLocation::OuterRace => (&mut p.outer, g.outer_raceway_diameter_m() / 2.0),
+                FaultLocation::Ball(k) => match p.balls.get_mut(k) {
+                    Some(b) => (b, g.ball_diameter_m() / 2.0),
+                    None => {
+                        return Err(BearingError::InvalidGeometry {
+                            reason: format!(
+                                "roughness on ball {k}, but there are {} balls",
+                                g.balls()
+                            ),
+                        })
+                    }
+                },
+            };
+            if surface.rough.is_some() {
+                return Err(BearingError::InvalidGeometry {
+                    reason: format!(
+                        "two roughness profiles on the same surface ({:?})",
+                        r.location
+                    ),
+                });
+            }
+            surface.rough = Some(Arc::new(SurfaceProfile::generate(r, radius)?));
+        }
         for f in faults {
             match f.location {
                 FaultLocation::InnerRace => p
                     .inner
+                    .dents
                     .push(PlacedFault::new(*f, g.inner_raceway_diameter_m() / 2.0)),
                 FaultLocation::OuterRace => p
                     .outer
+                    .dents
                     .push(PlacedFault::new(*f, g.outer_raceway_diameter_m() / 2.0)),
-                FaultLocation::Ball(k) => {
-                    p.balls[k].push(PlacedFault::new(*f, g.ball_diameter_m() / 2.0))
-                }
+                FaultLocation::Ball(k) => p.balls[k]
+                    .dents
+                    .push(PlacedFault::new(*f, g.ball_diameter_m() / 2.0)),
             }
         }
-        p
+        Ok(p)
     }
 }
 
@@ -423,7 +488,7 @@ impl<T: TractionLaw> BearingModel<T> {
         let (inner, outer) = HertzContact::of_bearing(&geometry)?;
         let ball_mass = geometry.ball_mass_kg();
         let r = geometry.ball_diameter_m() / 2.0;
-        let placed = PlacedFaults::new(&config.faults, &geometry);
+        let placed = PlacedFaults::new(&config.faults, &config.roughness, &geometry)?;
         let ball_inertia = 0.4 * ball_mass * r * r;
         let lane_constants = crate::vectorized_rhs::Constants::new(
             &geometry,
@@ -580,15 +645,14 @@ impl<T: TractionLaw> BearingModel<T> {
         let inv_rho = S::one() / (rx * rx + ry * ry).sqrt();
         let rho = (rx * rx + ry * ry) * inv_rho;
         let n = (rx * inv_rho, ry * inv_rho);
-        let drop_i = deepest(&self.placed.inner, n, rings.inner_turn, rb)
-            + deepest(ball_faults, (-n.0, -n.1), ball_turn, rb);
+        let drop_i = self.placed.inner.drop(n, rings.inner_turn, rb)
+            + ball_faults.drop((-n.0, -n.1), ball_turn, rb);
         // Outer contact: normal m from the outer-ring centre to the ball centre.
         let (sx, sy) = (xb - xo, yb - yo);
         let inv_s = S::one() / (sx * sx + sy * sy).sqrt();
         let s = (sx * sx + sy * sy) * inv_s;
         let m = (sx * inv_s, sy * inv_s);
-        let drop_o =
-            deepest(&self.placed.outer, m, no_turn, rb) + deepest(ball_faults, m, ball_turn, rb);
+        let drop_o = self.placed.outer.drop(m, no_turn, rb) + ball_faults.drop(m, ball_turn, rb);
         ContactGeometry {
             n,
             inner_follow: -(inv_rho * rb) + 1.0,

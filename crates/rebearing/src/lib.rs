@@ -65,6 +65,7 @@ pub mod hertz;
 pub mod kinematics;
 pub mod lanes;
 pub mod load_distribution;
+pub mod roughness;
 pub mod simulate;
 pub mod stiff_split;
 pub mod structure;
@@ -81,6 +82,7 @@ pub use hertz::{
 };
 pub use kinematics::FaultFrequencies;
 pub use load_distribution::{radial_load_distribution, solve_with_centrifugal, LoadDistribution};
+pub use roughness::{Roughness, SurfaceProfile};
 pub use simulate::{simulate, Simulation, SimulationOptions, Solver};
 pub use stiff_split::{BearingOde, HousingLinearPart};
 pub use structure::{HousingChain, MachineStructure, RotorExcitation};

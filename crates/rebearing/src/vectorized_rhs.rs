@@ -13,7 +13,7 @@
 use bondgraph_core::integrate::Ode;
 use bondgraph_core::{CoreError, System};
 
-use crate::dynamics::{deepest, BearingModel, BearingModelConfig, Rings, G};
+use crate::dynamics::{BearingModel, BearingModelConfig, Rings, G};
 use crate::geometry::BearingGeometry;
 use crate::hertz::HertzContact;
 use crate::lanes::{Lanes, LANES};
@@ -236,8 +236,8 @@ impl<T: TractionLaw> BearingModel<T> {
         if !placed.is_empty() {
             for l in 0..count {
                 let n = (nx.0[l], ny.0[l]);
-                drop.0[l] = deepest(&placed.inner, n, rings.inner_turn, c.rb)
-                    + deepest(&placed.balls[start + l], (-n.0, -n.1), ball_turn[l], c.rb);
+                drop.0[l] = placed.inner.drop(n, rings.inner_turn, c.rb)
+                    + placed.balls[start + l].drop((-n.0, -n.1), ball_turn[l], c.rb);
             }
         }
         let (rvx, rvy) = (vxb - vxi, vyb - vyi);
@@ -264,8 +264,8 @@ impl<T: TractionLaw> BearingModel<T> {
         if !placed.is_empty() {
             for l in 0..count {
                 let m = (mx.0[l], my.0[l]);
-                drop.0[l] = deepest(&placed.outer, m, (1.0, 0.0), c.rb)
-                    + deepest(&placed.balls[start + l], m, ball_turn[l], c.rb);
+                drop.0[l] = placed.outer.drop(m, (1.0, 0.0), c.rb)
+                    + placed.balls[start + l].drop(m, ball_turn[l], c.rb);
             }
         }
         let (svx, svy) = (vxb - vxo, vyb - vyo);

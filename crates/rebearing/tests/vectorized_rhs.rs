@@ -7,11 +7,11 @@ use bondgraph_core::System;
 use proptest::prelude::*;
 use rebearing::{
     BearingGeometry, BearingModel, BearingModelConfig, Fault, FaultLocation, FaultShape,
-    RegularizedCoulomb, TractionLaw,
+    RegularizedCoulomb, Roughness, TractionLaw,
 };
 
 /// Table 1's bearing with `balls` balls and, if `faulty`, a dent on each race and one on
-/// ball 0; all at the bottom of the load zone, where the test's states put loaded balls.
+/// ball 0 and roughness (0.1 µm RMS, small enough to keep the test states loaded) on both races and the last ball; all at the bottom of the load zone, where the test's states put loaded balls.
 fn model_with<T: TractionLaw>(balls: usize, faulty: bool, traction: T) -> BearingModel<T> {
     let g = BearingGeometry::mb_er16k().with_balls(balls).unwrap();
     let mut config = BearingModelConfig::table_1(&g);
@@ -39,6 +39,21 @@ fn model_with<T: TractionLaw>(balls: usize, faulty: bool, traction: T) -> Bearin
             fault(FaultLocation::InnerRace, 3.0e-3, 0.3e-3, bottom + 0.2, d_i),
             fault(FaultLocation::Ball(0), 2.0e-3, 0.2e-3, 0.4, d_b),
         ];
+        // And rough surfaces: both races and the last ball (ball 0 itself when alone).
+        config.roughness = [
+            FaultLocation::OuterRace,
+            FaultLocation::InnerRace,
+            FaultLocation::Ball(balls - 1),
+        ]
+        .iter()
+        .zip(1u64..)
+        .map(|(&location, seed)| Roughness {
+            location,
+            rms_m: 0.1e-6,
+            correlation_length_m: 0.3e-3,
+            seed,
+        })
+        .collect();
     }
     BearingModel::with_traction(g, config, traction).unwrap()
 }
