@@ -235,7 +235,7 @@ impl Surface {
             // The contact's direction in the body's frame: n turned back by θ.
             let x = n.0 * turn.0 + n.1 * turn.1;
             let y = n.1 * turn.0 - n.0 * turn.1;
-            drop = drop - profile.height(y.atan2(x));
+            drop -= profile.height(y.atan2(x));
         }
         drop
     }
