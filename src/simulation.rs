@@ -13,7 +13,7 @@ use std::time::Instant;
 use bondgraph_core::integrate::Observer;
 use rebearing::{
     simulate, BearingError, BearingGeometry, BearingModel, BearingModelConfig, Fault,
-    FaultFrequencies, FaultLocation, FaultShape, Simulation, SimulationOptions,
+    FaultFrequencies, FaultLocation, FaultShape, Roughness, Simulation, SimulationOptions,
 };
 use serde_json::{json, Value};
 
@@ -58,6 +58,19 @@ impl FaultSite {
     }
 }
 
+/// A rough surface of a scenario (docs/BEARING_MODEL.md, Rough surfaces).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoughnessSpec {
+    /// Which surface (`Ball`: ball 0).
+    pub site: FaultSite,
+    /// RMS height (µm).
+    pub rms_um: f64,
+    /// Correlation length along the surface (mm).
+    pub correlation_length_mm: f64,
+    /// Seed of the random profile.
+    pub seed: u64,
+}
+
 /// One fault of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaultSpec {
@@ -79,6 +92,8 @@ pub struct BearingScenario {
     pub bearing: String,
     /// Faults (none: a healthy bearing).
     pub faults: Vec<FaultSpec>,
+    /// Rough surfaces, alone or with the faults.
+    pub roughness: Vec<RoughnessSpec>,
     /// Shaft speed (Hz).
     pub speed_hz: f64,
     /// Radial load (N).
@@ -99,6 +114,7 @@ impl Default for BearingScenario {
         Self {
             bearing: "mb-er16k".into(),
             faults: Vec::new(),
+            roughness: Vec::new(),
             speed_hz: 35.0,
             load_n: 110.0,
             clearance_mm: 0.0,
@@ -222,6 +238,18 @@ impl BearingScenario {
                 g.ball_diameter_m(),
             )?);
         }
+        for r in &self.roughness {
+            config.roughness.push(Roughness {
+                location: match r.site {
+                    FaultSite::Inner => FaultLocation::InnerRace,
+                    FaultSite::Outer => FaultLocation::OuterRace,
+                    FaultSite::Ball => FaultLocation::Ball(0),
+                },
+                rms_m: r.rms_um * 1e-6,
+                correlation_length_m: r.correlation_length_mm * 1e-3,
+                seed: r.seed,
+            });
+        }
         BearingModel::new(g, config)
     }
 
@@ -276,6 +304,10 @@ impl BearingScenario {
             "faults": self.faults.iter().map(|f| json!({
                 "site": f.site.name(), "width_mm": f.width_mm, "depth_mm": f.depth_mm,
                 "location_deg_from_load_line": f.location_deg,
+            })).collect::<Vec<_>>(),
+            "roughness": self.roughness.iter().map(|r| json!({
+                "site": r.site.name(), "rms_um": r.rms_um,
+                "correlation_length_mm": r.correlation_length_mm, "seed": r.seed,
             })).collect::<Vec<_>>(),
             "recording": {
                 "fs_hz": self.options.fs,

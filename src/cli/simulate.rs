@@ -6,7 +6,9 @@ use bondgraph_core::integrate::{Control, Observer, Stats};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use machdiag::bearing::{MachineStructure, SimulationOptions, Solver};
-use machdiag::simulation::{write_csv, write_wav, BearingScenario, FaultSite, FaultSpec};
+use machdiag::simulation::{
+    write_csv, write_wav, BearingScenario, FaultSite, FaultSpec, RoughnessSpec,
+};
 
 use super::{write_file, CliError};
 
@@ -28,6 +30,19 @@ pub struct SimulateArgs {
     /// Fault centre from the load line at t = 0 (degrees; 0 = bottom, in the load zone).
     #[arg(long, default_value_t = 0.0)]
     pub location_deg: f64,
+    /// Rough surface: inner, outer or ball (ball 0; repeatable), alone or with --fault: a
+    /// random profile of --rough-rms-um and --rough-correlation-mm (docs/BEARING_MODEL.md).
+    #[arg(long = "rough")]
+    pub rough: Vec<String>,
+    /// RMS height of the rough surfaces (µm).
+    #[arg(long, default_value_t = 1.0)]
+    pub rough_rms_um: f64,
+    /// Correlation length of the rough surfaces along the surface (mm).
+    #[arg(long, default_value_t = 0.3)]
+    pub rough_correlation_mm: f64,
+    /// Seed of the rough surfaces' random profiles (each surface adds its index).
+    #[arg(long, default_value_t = 1)]
+    pub rough_seed: u64,
     /// Shaft speed (Hz).
     #[arg(long, default_value_t = 35.0)]
     pub speed_hz: f64,
@@ -95,6 +110,20 @@ impl SimulateArgs {
                 location_deg: self.location_deg,
             });
         }
+        let mut roughness = Vec::new();
+        for (i, name) in self.rough.iter().enumerate() {
+            let site = FaultSite::from_name(name).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "unknown rough surface '{name}' (inner, outer, ball)"
+                ))
+            })?;
+            roughness.push(RoughnessSpec {
+                site,
+                rms_um: self.rough_rms_um,
+                correlation_length_mm: self.rough_correlation_mm,
+                seed: self.rough_seed.wrapping_add(i as u64),
+            });
+        }
         let solver = Solver::from_name(&self.solver).ok_or_else(|| {
             CliError::Usage(format!(
                 "unknown solver '{}' ({})",
@@ -114,6 +143,7 @@ impl SimulateArgs {
         Ok(BearingScenario {
             bearing: self.bearing.clone(),
             faults,
+            roughness,
             speed_hz: self.speed_hz,
             load_n: self.load_n,
             clearance_mm: self.clearance_mm,

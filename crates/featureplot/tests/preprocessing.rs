@@ -131,3 +131,43 @@ fn band_pass_keeps_the_band() {
         assert!((v - (2.0 * std::f64::consts::PI * 200.0 * t).sin()).abs() < 1e-9);
     }
 }
+
+#[test]
+fn derivative_gain_is_the_backward_difference_transfer_function() {
+    // H(z) = fs (1 − z⁻¹) per order, H(e^{iω}) = 2 fs sin(ω/2) e^{i(π/2 − ω/2)}: a sampled
+    // sine sin(ωn + φ) comes out, sample by sample, as 2fs sin(ω/2) cos(ω(n − ½) + φ)
+    // (order 1, from n = 1) and −(2fs sin(ω/2))² sin(ω(n − 1) + φ) (order 2, from n = 2).
+    // Against the ideal differentiator's 2πf the gain is 0.25 % low at 3 kHz and 10 % low at
+    // fs/4 (76.8 kHz).
+    let fs = 76_800.0;
+    let phi = 0.3;
+    for f in [35.0, 3000.0, 19_200.0] {
+        let w = std::f64::consts::TAU * f / fs;
+        let x: Vec<f64> = (0..2048).map(|i| (w * i as f64 + phi).sin()).collect();
+        let g = 2.0 * fs * (0.5 * w).sin();
+        for order in [1u8, 2] {
+            let pre = Preprocessing {
+                remove_mean: false,
+                rectify: false,
+                ..Preprocessing::default()
+            }
+            .with_derivative(order)
+            .unwrap();
+            let (y, _) = pre.apply(&x, fs).unwrap();
+            assert_eq!(y.len(), x.len() - order as usize);
+            for (k, v) in y.iter().enumerate() {
+                let n = (k + order as usize) as f64;
+                let want = match order {
+                    1 => g * (w * (n - 0.5) + phi).cos(),
+                    _ => -g * g * (w * (n - 1.0) + phi).sin(),
+                };
+                // Differences of O(1) samples times fs^order: round-off ~ fs^order · 1e-16.
+                let tol = 1e-12 * fs.powi(order as i32);
+                assert!(
+                    (v - want).abs() < tol,
+                    "f {f} order {order} n {n}: {v} vs {want}"
+                );
+            }
+        }
+    }
+}
