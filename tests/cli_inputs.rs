@@ -402,3 +402,34 @@ fn impossible_operating_points_and_geometry_in_the_users_units() {
         "diametral clearance 5 mm",
     );
 }
+
+#[test]
+fn feature_plot_options_on_the_fused_diagnosis_are_warned_about() {
+    // --derivative (and the other feature-plot shaping options) do nothing to the fused
+    // diagnosis: say so, once, and give the same verdict and scores.
+    let path = write_rows(
+        "fused_options.csv",
+        "accel\n",
+        outer_race_like().iter().map(|v| format!("{v}")),
+    );
+    let mut args = vec!["diagnose", path.as_str()];
+    args.extend(DIAG);
+    args.extend(["--json", "--derivative", "1", "--decimate", "2"]);
+    let (code, out, err) = machdiag(&args);
+    assert_eq!(code, 0, "{err}");
+    let warned: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("--method feature-plot only"))
+        .collect();
+    assert_eq!(warned.len(), 1, "{err}");
+    assert!(warned[0].contains("--derivative") && warned[0].contains("--decimate"));
+    let plain = diagnose_json(&path, &[]);
+    assert_eq!(json(&out)["verdict"], plain["verdict"]);
+    // With --method feature-plot there is nothing to warn about.
+    let mut args = vec!["diagnose", path.as_str()];
+    args.extend(DIAG);
+    args.extend(["--method", "feature-plot", "--derivative", "1"]);
+    let (code, _, err) = machdiag(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("feature-plot only"), "{err}");
+}

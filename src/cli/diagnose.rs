@@ -52,16 +52,18 @@ pub struct DiagnoseArgs {
     /// Sampling rate of the baseline (default: the same as the recording's).
     #[arg(long)]
     pub baseline_fs: Option<f64>,
-    /// Time feature of the plot.
+    /// Time feature of the plot (--method feature-plot).
     #[arg(long, default_value = "shape_factor", value_parser = parse_feature)]
     pub feature: Feature,
-    /// Differentiate the signal 0, 1 or 2 times first (rough-surface faults).
+    /// Differentiate the signal 0, 1 or 2 times first (rough-surface faults; --method
+    /// feature-plot).
     #[arg(long, default_value_t = 0)]
     pub derivative: u8,
-    /// Decimate by this integer factor first (anti-alias filtered).
+    /// Decimate by this integer factor first (anti-alias filtered; --method feature-plot).
     #[arg(long, default_value_t = 1)]
     pub decimate: usize,
-    /// Skip the cepstral pre-whitening (the dissertation's plain |x| plot).
+    /// Skip the cepstral pre-whitening (the dissertation's plain |x| plot; --method
+    /// feature-plot).
     #[arg(long)]
     pub no_whiten: bool,
     /// Length of the windows whose plots are averaged (s); 0: one plot of the whole record.
@@ -192,6 +194,24 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         eprintln!(
             "warning: --frequency is watched by --method feature-plot only; the fused \
              diagnosis does not use it"
+        );
+    }
+    let fused = args.method != "feature-plot" && args.baseline.is_none();
+    let shaping: Vec<&str> = [
+        ("--derivative", args.derivative != 0),
+        ("--decimate", args.decimate != 1),
+        ("--no-whiten", args.no_whiten),
+        ("--feature", args.feature != Feature::ShapeFactor),
+    ]
+    .iter()
+    .filter(|(_, set)| *set)
+    .map(|(name, _)| *name)
+    .collect();
+    if fused && !shaping.is_empty() {
+        eprintln!(
+            "warning: {} shape(s) the plot of --method feature-plot only; the fused diagnosis \
+             whitens the record itself and ignores it",
+            shaping.join(", ")
         );
     }
     for w in &warnings {
