@@ -34,6 +34,7 @@ fn machine() -> MachineStructure {
             imbalance_kg_m: rig.rotor.imbalance_kg_m * 40.0 / 6.3,
             misalignment_1x_n: 10.0,
             misalignment_2x_n: 20.0,
+            ..rig.rotor
         },
         ..rig
     }

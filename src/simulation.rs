@@ -324,6 +324,11 @@ impl BearingScenario {
                 "imbalance_kg_m": s.rotor.imbalance_kg_m,
                 "misalignment_1x_n": s.rotor.misalignment_1x_n,
                 "misalignment_2x_n": s.rotor.misalignment_2x_n,
+                "rotor_modes": s.rotor.modes.iter().filter(|m| m.share > 0.0).map(|m| json!({
+                    "critical_speed_hz": m.critical_speed_hz,
+                    "damping_ratio": m.damping_ratio,
+                    "share": m.share,
+                })).collect::<Vec<_>>(),
             })),
             "solver": {
                 "method": self.options.solver.name(),

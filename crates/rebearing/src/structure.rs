@@ -243,9 +243,53 @@ impl HousingChain {
     }
 }
 
+/// A mode of the rotor on its supports (a critical speed): the share of the imbalance it
+/// carries reaches the housing through it, amplified near its critical speed. Mass-normalised,
+/// q̈ + 2ζω_c q̇ + ω_c² q = U Ω² cos φ, and the force on the housing is ω_c² q + 2ζω_c q̇, whose
+/// steady-state ratio to U Ω² is the transmissibility (1 + 2iζr)/(1 − r² + 2iζr),
+/// r = Ω/ω_c (Den Hartog, *Mechanical Vibrations*, §2.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorMode {
+    /// Critical speed (Hz).
+    pub critical_speed_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+    /// Share of the imbalance the mode carries (the rest reaches the housing directly).
+    pub share: f64,
+}
+
+impl RotorMode {
+    /// No mode: no share.
+    pub const NONE: Self = Self {
+        critical_speed_hz: 1.0,
+        damping_ratio: 1.0,
+        share: 0.0,
+    };
+
+    /// The steady-state transmissibility at shaft speed `shaft_hz`.
+    pub fn transmissibility(&self, shaft_hz: f64) -> Complex64 {
+        let r = shaft_hz / self.critical_speed_hz;
+        let d = Complex64::new(0.0, 2.0 * self.damping_ratio * r);
+        (1.0 + d) / (1.0 - r * r + d)
+    }
+
+    /// The mode's state matrices for the states (q, q̇) with the imbalance force per unit
+    /// modal mass as input, and the output row giving the transmitted force.
+    fn matrices(&self) -> (SMatrix<f64, 2, 2>, SMatrix<f64, 2, 1>, [f64; 2]) {
+        let w = std::f64::consts::TAU * self.critical_speed_hz;
+        let z = self.damping_ratio;
+        (
+            SMatrix::<f64, 2, 2>::new(0.0, 1.0, -w * w, -2.0 * z * w),
+            SMatrix::<f64, 2, 1>::new(0.0, 1.0),
+            [w * w, 2.0 * z * w],
+        )
+    }
+}
+
 /// The rotor's forces on the housing: residual imbalance at 1× shaft speed, rotating with
-/// the shaft, and a misalignment's fixed-direction forces at 1× and 2× (a coupling's
-/// bending reaction; Piotrowski, *Shaft Alignment Handbook*, ch. 2).
+/// the shaft, partly through the rotor's modes (its critical speeds); and a misalignment's
+/// fixed-direction forces at 1× and 2× (a coupling's bending reaction; Piotrowski, *Shaft
+/// Alignment Handbook*, ch. 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorExcitation {
     /// Imbalance U = m·e carried by this bearing (kg·m): a force U Ω² rotating with the
@@ -255,6 +299,8 @@ pub struct RotorExcitation {
     pub misalignment_1x_n: f64,
     /// Misalignment force at 2× (N amplitude).
     pub misalignment_2x_n: f64,
+    /// The rotor's modes (critical speeds); shares of 0 for a rigid rotor.
+    pub modes: [RotorMode; 2],
 }
 
 impl RotorExcitation {
@@ -263,16 +309,28 @@ impl RotorExcitation {
         imbalance_kg_m: 0.0,
         misalignment_1x_n: 0.0,
         misalignment_2x_n: 0.0,
+        modes: [RotorMode::NONE; 2],
     };
 
-    /// The forces (vertical, horizontal) (N) at time `t_s` for the shaft at `shaft_hz`,
-    /// the imbalance at angle 0 (horizontal) at t = 0.
+    /// The steady-state forces (vertical, horizontal) (N) at time `t_s` for the shaft
+    /// turning steadily at `shaft_hz`, the imbalance at angle 0 (horizontal) at t = 0: the
+    /// imbalance through the modes' transmissibilities, the misalignment directly.
     pub fn force(&self, shaft_hz: f64, t_s: f64) -> (f64, f64) {
         let w = std::f64::consts::TAU * shaft_hz;
         let phase = w * t_s;
-        let u = self.imbalance_kg_m * w * w;
+        let direct = 1.0 - self.modes.iter().map(|m| m.share).sum::<f64>();
+        let t = self
+            .modes
+            .iter()
+            .filter(|m| m.share > 0.0)
+            .fold(Complex64::new(direct, 0.0), |acc, m| {
+                acc + m.share * m.transmissibility(shaft_hz)
+            });
+        // U Ω² e^{iφ} times the transmissibility: horizontal the real part, vertical the
+        // imaginary (the force rotates with the shaft).
+        let f = t * Complex64::from_polar(self.imbalance_kg_m * w * w, phase);
         let m = self.misalignment_1x_n * phase.cos() + self.misalignment_2x_n * (2.0 * phase).cos();
-        (u * phase.sin() + m, u * phase.cos() + m)
+        (f.im + m, f.re + m)
     }
 
     fn validate(&self) -> Result<(), BearingError> {
@@ -289,7 +347,125 @@ impl RotorExcitation {
                 });
             }
         }
+        let mut total = 0.0;
+        for m in &self.modes {
+            if !(m.share.is_finite() && (0.0..=1.0).contains(&m.share)) {
+                return Err(BearingError::InvalidOperatingPoint {
+                    name: "rotor mode's share of the imbalance",
+                    value: m.share,
+                    range: "[0, 1]",
+                });
+            }
+            total += m.share;
+            if m.share > 0.0 {
+                positive("rotor critical speed (Hz)", m.critical_speed_hz)?;
+                if !(m.damping_ratio > 0.0 && m.damping_ratio.is_finite()) {
+                    return Err(BearingError::InvalidOperatingPoint {
+                        name: "rotor mode's damping ratio",
+                        value: m.damping_ratio,
+                        range: "(0, ∞)",
+                    });
+                }
+            }
+        }
+        if total > 1.0 + 1e-12 {
+            return Err(BearingError::InvalidOperatingPoint {
+                name: "rotor modes' total share of the imbalance",
+                value: total,
+                range: "[0, 1]",
+            });
+        }
         Ok(())
+    }
+}
+
+/// The rotor's forces in the time domain for a varying speed (a run-up): the modes
+/// integrated exactly between samples with the imbalance force held linearly, so the
+/// critical speeds' transients are in the result. The non-allocating kernel of the run-up.
+#[derive(Debug, Clone)]
+pub struct RotorStepper {
+    rotor: RotorExcitation,
+    dt: f64,
+    /// Per mode and direction (horizontal, vertical): Φ, Γ₀, Γ₁, state, last input.
+    modes: Vec<ModeStepper>,
+    phase: f64,
+    speed_hz: f64,
+}
+
+#[derive(Debug, Clone)]
+struct ModeStepper {
+    phi: SMatrix<f64, 2, 2>,
+    gamma0: SMatrix<f64, 2, 1>,
+    gamma1: SMatrix<f64, 2, 1>,
+    out: [f64; 2],
+    share: f64,
+    /// (horizontal, vertical) states and inputs.
+    x: [SMatrix<f64, 2, 1>; 2],
+    u: [f64; 2],
+}
+
+impl RotorStepper {
+    /// The rotor at rest (speed 0, phase 0) for samples at `fs`.
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::InvalidOperatingPoint`] for a bad rotor or rate.
+    pub fn new(rotor: &RotorExcitation, fs: f64) -> Result<Self, BearingError> {
+        rotor.validate()?;
+        positive("sampling rate (Hz)", fs)?;
+        let dt = 1.0 / fs;
+        let modes = rotor
+            .modes
+            .iter()
+            .filter(|m| m.share > 0.0)
+            .map(|m| {
+                let (a, b, out) = m.matrices();
+                let mut big = SMatrix::<f64, 4, 4>::zeros();
+                big.fixed_view_mut::<2, 2>(0, 0).copy_from(&(a * dt));
+                big.fixed_view_mut::<2, 1>(0, 2).copy_from(&(b * dt));
+                big[(2, 3)] = 1.0;
+                let e = big.exp();
+                ModeStepper {
+                    phi: e.fixed_view::<2, 2>(0, 0).into(),
+                    gamma0: e.fixed_view::<2, 1>(0, 2).into(),
+                    gamma1: e.fixed_view::<2, 1>(0, 3).into(),
+                    out,
+                    share: m.share,
+                    x: [SMatrix::zeros(); 2],
+                    u: [0.0; 2],
+                }
+            })
+            .collect();
+        Ok(Self {
+            rotor: *rotor,
+            dt,
+            modes,
+            phase: 0.0,
+            speed_hz: 0.0,
+        })
+    }
+
+    /// Advances one sample to the shaft speed `shaft_hz` (its angle integrated by the
+    /// trapezoidal rule) and returns the forces on the housing (vertical, horizontal) (N).
+    pub fn step(&mut self, shaft_hz: f64) -> (f64, f64) {
+        let w_old = std::f64::consts::TAU * self.speed_hz;
+        let w = std::f64::consts::TAU * shaft_hz;
+        self.phase += 0.5 * (w_old + w) * self.dt;
+        self.speed_hz = shaft_hz;
+        let u = self.rotor.imbalance_kg_m * w * w;
+        let input = [u * self.phase.cos(), u * self.phase.sin()];
+        let direct = 1.0 - self.modes.iter().map(|m| m.share).sum::<f64>();
+        let mut force = [direct * input[0], direct * input[1]];
+        for m in &mut self.modes {
+            for d in 0..2 {
+                m.x[d] = m.phi * m.x[d] + m.gamma0 * m.u[d] + m.gamma1 * (input[d] - m.u[d]);
+                m.u[d] = input[d];
+                force[d] += m.share * (m.out[0] * m.x[d][0] + m.out[1] * m.x[d][1]);
+            }
+        }
+        let mis = self.rotor.misalignment_1x_n * self.phase.cos()
+            + self.rotor.misalignment_2x_n * (2.0 * self.phase).cos();
+        (force[1] + mis, force[0] + mis)
     }
 }
 
@@ -307,6 +483,9 @@ pub struct MachineStructure {
 /// Natural frequencies of the dissertation's rig from its hammer test (§3.3, fig. 20) (Hz).
 pub const RIG_NATURAL_FREQUENCIES_HZ: [f64; 2] = [480.0, 2100.0];
 
+/// Critical speeds of the dissertation's rig from its run-up (§3.3, fig. 18) (Hz).
+pub const RIG_CRITICAL_SPEEDS_HZ: [f64; 2] = [70.0, 85.0];
+
 impl MachineStructure {
     /// The dissertation's rig as far as the dissertation gives it: the hammer test's
     /// 480 and 2100 Hz in both directions. What it does not give is assumed and stated
@@ -314,7 +493,9 @@ impl MachineStructure {
     /// shaft weighs 1–2 kg) on a 10 kg share of the frame, 3 % damping in both modes
     /// (bolted steel structures: 1–5 %), a 2 kg rotor share balanced to ISO 21940-11
     /// grade G 6.3 at 35 Hz (e = 6.3 mm/s ÷ Ω, U = 57 g·mm), and misalignment forces of
-    /// 1 N at 1× and 2 N at 2×.
+    /// 1 N at 1× and 2 N at 2×; the run-up's critical speeds of 70 and 85 Hz as two rotor
+    /// modes carrying half the imbalance each, 5 % damped (a rotor on rolling bearings:
+    /// 2–10 %).
     pub fn rig() -> Self {
         let [low, high] = RIG_NATURAL_FREQUENCIES_HZ;
         let chain = HousingChain::from_modes(1.5, 10.0, low, high, 0.03, 0.03)
@@ -327,6 +508,11 @@ impl MachineStructure {
                 imbalance_kg_m: 2.0 * 6.3e-3 / omega,
                 misalignment_1x_n: 1.0,
                 misalignment_2x_n: 2.0,
+                modes: RIG_CRITICAL_SPEEDS_HZ.map(|f| RotorMode {
+                    critical_speed_hz: f,
+                    damping_ratio: 0.05,
+                    share: 0.5,
+                }),
             },
         }
     }

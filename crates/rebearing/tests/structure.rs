@@ -304,3 +304,45 @@ fn simulated_housing_carries_the_load_and_the_weights() {
     assert!(plain.channel("housing_force_v").is_none());
     assert_eq!(plain.channel("accel_v"), sim.channel("ring_accel_v"));
 }
+
+#[test]
+fn rotor_modes_transmit_the_imbalance_as_den_hartog_says() {
+    use rebearing::structure::{RotorStepper, RIG_CRITICAL_SPEEDS_HZ};
+    let rotor = MachineStructure::rig().rotor;
+    // The transmissibility's closed form at resonance: |T(r = 1)| = √(1 + 4ζ²)/(2ζ).
+    for m in rotor.modes {
+        let t = m.transmissibility(m.critical_speed_hz).norm();
+        let z = m.damping_ratio;
+        assert!((t - (1.0 + 4.0 * z * z).sqrt() / (2.0 * z)).abs() < 1e-12);
+        // And ≈ 1 far below, → 0 far above.
+        assert!((m.transmissibility(0.01).norm() - 1.0).abs() < 1e-6);
+        assert!(m.transmissibility(100.0 * m.critical_speed_hz).norm() < 0.02);
+    }
+    assert_eq!(
+        rotor.modes.map(|m| m.critical_speed_hz),
+        RIG_CRITICAL_SPEEDS_HZ
+    );
+    // The time-domain stepper at a constant speed, after its start transient has decayed
+    // (ζω_c ≥ 22 /s: 1.5 s is 33 time constants), equals the steady-state forces of
+    // `RotorExcitation::force`, whose phase is measured from the same angle.
+    let fs = 20_000.0;
+    for shaft in [30.0, 70.0, 85.0, 120.0] {
+        let mut stepper = RotorStepper::new(&rotor, fs).unwrap();
+        let n = (1.5 * fs) as usize;
+        let mut worst = 0.0f64;
+        let scale = rotor.imbalance_kg_m * (std::f64::consts::TAU * shaft).powi(2) * 12.0;
+        for i in 1..=n {
+            let (v, h) = stepper.step(shaft);
+            if i > n - 2000 {
+                // The stepper's angle at sample i starts from the first step's half speed:
+                // φ = Ω (i − ½)/fs.
+                let t = (i as f64 - 0.5) / fs;
+                let (v0, h0) = rotor.force(shaft, t);
+                worst = worst.max((v - v0).abs().max((h - h0).abs()) / scale);
+            }
+        }
+        // The FOH's sinc² at Ω/fs ≤ 0.006 and the decayed transient: achieved 7e-7 (30 Hz)
+        // to 2.7e-5 (85 Hz, the sharpest resonance).
+        assert!(worst < 1e-4, "{shaft} Hz: worst {worst:e}");
+    }
+}
