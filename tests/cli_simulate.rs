@@ -145,7 +145,24 @@ fn structure_rig_records_the_housing_and_says_so() {
         assert!((f[0].as_f64().unwrap() - 480.0).abs() < 1e-6, "{f}");
         assert!((f[1].as_f64().unwrap() - 2100.0).abs() < 1e-6, "{f}");
     }
-    // Without the option there is none.
+    // It is the default; `--structure none` is the bearing model alone.
+    let default = temp("default.csv");
+    let d = default.display().to_string();
+    let (code, _, err) = machdiag(&[
+        "simulate",
+        "--duration-s",
+        "0.005",
+        "--settle-s",
+        "0",
+        "--out",
+        &d,
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(default.with_extension("json")).unwrap())
+            .unwrap();
+    assert!(meta["structure"]["vertical"].is_object());
     let plain = temp("plain.csv");
     let p = plain.display().to_string();
     let (code, _, err) = machdiag(&[
@@ -154,6 +171,8 @@ fn structure_rig_records_the_housing_and_says_so() {
         "0.005",
         "--settle-s",
         "0",
+        "--structure",
+        "none",
         "--out",
         &p,
         "--quiet",

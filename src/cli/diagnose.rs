@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use machdiag::bearing::MachineStructure;
 use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::{
@@ -121,11 +122,13 @@ fn parse_named_frequency(s: &str) -> Result<(String, f64), String> {
 }
 
 /// The built-in demo: the dissertation's bearing (Table 1) with a 3 × 1 mm inner-race fault
-/// at 35 Hz and 110 N, simulated by the dynamic model (rebearing) for 1 s at 76.8 kHz: the
-/// vertical housing acceleration.
+/// at 35 Hz and 110 N, simulated by the dynamic model (rebearing) for 1 s at 76.8 kHz on the
+/// rig's machine structure (what `machdiag simulate --fault inner` records): the vertical
+/// housing acceleration.
 fn demo() -> Result<(Vec<f64>, f64, f64), CliError> {
     let (width_mm, depth_mm) = FaultSite::Inner.default_size_mm();
-    let scenario = BearingScenario::with_fault(FaultSite::Inner, width_mm, depth_mm, 0.0);
+    let mut scenario = BearingScenario::with_fault(FaultSite::Inner, width_mm, depth_mm, 0.0);
+    scenario.options.structure = Some(MachineStructure::rig());
     let run = scenario.run(&mut ())?;
     let (vertical, _) = run.accelerations();
     Ok((vertical, scenario.options.fs, scenario.speed_hz))
@@ -142,7 +145,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
                 s,
                 fs,
                 ShaftSpeed::Nominal { hz: shaft, uncertainty: args.speed_uncertainty },
-                "built-in simulation: MB ER-16K with a 3 x 1 mm inner-race fault, 35 Hz, 110 N, 76.8 kHz, 1 s (rebearing)".to_string(),
+                "built-in simulation: MB ER-16K with a 3 x 1 mm inner-race fault, 35 Hz, 110 N, on the rig structure, 76.8 kHz, 1 s (rebearing)".to_string(),
                 args.bearing.kinematics(Some(BearingKinematics::mb_er16k()))?,
             )
         }

@@ -70,11 +70,12 @@ pub struct SimulateArgs {
     /// docs/BEARING_MODEL.md.
     #[arg(long, default_value = "lawson-ssprk43")]
     pub solver: String,
-    /// Machine structure the housing sits on: none (a rigid foundation: the outer ring's
-    /// acceleration is recorded) or rig (the dissertation's test rig: housing and frame
-    /// modes at 480 and 2100 Hz from its hammer test, rotor imbalance and misalignment; the
-    /// housing's acceleration is recorded). See docs/BEARING_MODEL.md.
-    #[arg(long, default_value = "none")]
+    /// Machine structure the housing sits on: rig (the dissertation's test rig: housing and
+    /// frame modes at 480 and 2100 Hz from its hammer test, critical speeds 70 and 85 Hz,
+    /// rotor imbalance and misalignment; the housing's acceleration is recorded) or none (a
+    /// rigid foundation, the bearing model alone as in the dissertation's simulations: the
+    /// outer ring's acceleration is recorded). See docs/BEARING_MODEL.md.
+    #[arg(long, default_value = "rig")]
     pub structure: String,
     /// Relative tolerance.
     #[arg(long, default_value_t = 1e-6)]
