@@ -317,6 +317,8 @@ impl BearingScenario {
                 "columns": ["t", "accel_v", "accel_h"],
                 "units": "s, m/s^2, m/s^2",
             },
+            "sensor_noise_rms_m_s2": self.options.sensor_noise_rms_m_s2,
+            "noise_seed": self.options.noise_seed,
             "structure": self.options.structure.map(|s| json!({
                 "measured_at": "housing (accel_v, accel_h are the housing's acceleration)",
                 "vertical": chain_json(&s.vertical),

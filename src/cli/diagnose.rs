@@ -123,12 +123,14 @@ fn parse_named_frequency(s: &str) -> Result<(String, f64), String> {
 
 /// The built-in demo: the dissertation's bearing (Table 1) with a 3 × 1 mm inner-race fault
 /// at 35 Hz and 110 N, simulated by the dynamic model (rebearing) for 1 s at 76.8 kHz on the
-/// rig's machine structure (what `machdiag simulate --fault inner` records): the vertical
-/// housing acceleration.
+/// rig's machine structure with an accelerometer's noise (what `machdiag simulate --fault
+/// inner` records): the vertical housing acceleration.
 fn demo() -> Result<(Vec<f64>, f64, f64), CliError> {
     let (width_mm, depth_mm) = FaultSite::Inner.default_size_mm();
     let mut scenario = BearingScenario::with_fault(FaultSite::Inner, width_mm, depth_mm, 0.0);
     scenario.options.structure = Some(MachineStructure::rig());
+    // `simulate`'s default accelerometer noise.
+    scenario.options.sensor_noise_rms_m_s2 = 1.5e-3;
     let run = scenario.run(&mut ())?;
     let (vertical, _) = run.accelerations();
     Ok((vertical, scenario.options.fs, scenario.speed_hz))

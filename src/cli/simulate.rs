@@ -77,6 +77,14 @@ pub struct SimulateArgs {
     /// outer ring's acceleration is recorded). See docs/BEARING_MODEL.md.
     #[arg(long, default_value = "rig")]
     pub structure: String,
+    /// RMS of white measurement noise added to the recorded accelerations (m/s²): the order
+    /// of a general-purpose 100 mV/g accelerometer's broadband noise (about 1e-4 g) by
+    /// default; 0 for the model's output alone.
+    #[arg(long, default_value_t = 1.5e-3)]
+    pub noise_m_s2: f64,
+    /// Seed of the measurement noise.
+    #[arg(long, default_value_t = 1)]
+    pub noise_seed: u64,
     /// Relative tolerance.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
@@ -157,6 +165,8 @@ impl SimulateArgs {
                 atol_scale: self.atol_scale,
                 solver,
                 structure,
+                sensor_noise_rms_m_s2: self.noise_m_s2,
+                noise_seed: self.noise_seed,
             },
         })
     }

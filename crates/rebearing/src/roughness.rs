@@ -54,7 +54,7 @@ pub struct SurfaceProfile {
 }
 
 /// splitmix64 (Steele, Lea & Flood 2014): the phases' generator, a few lines, seeded.
-fn splitmix(state: &mut u64) -> f64 {
+pub(crate) fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);

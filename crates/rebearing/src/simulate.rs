@@ -93,6 +93,11 @@ pub struct SimulationOptions {
     /// rotor's, and the outer ring's own acceleration moves to `ring_accel_v`,
     /// `ring_accel_h`; the forces on the housing are `housing_force_v`, `housing_force_h`.
     pub structure: Option<MachineStructure>,
+    /// RMS of white Gaussian measurement noise added to `accel_v` and `accel_h` (m/s²; 0:
+    /// none), the accelerometer's and acquisition's noise floor.
+    pub sensor_noise_rms_m_s2: f64,
+    /// Seed of the measurement noise.
+    pub noise_seed: u64,
 }
 
 impl Default for SimulationOptions {
@@ -107,6 +112,8 @@ impl Default for SimulationOptions {
             atol_scale: 1.0,
             solver: Solver::LawsonSsprk43,
             structure: None,
+            sensor_noise_rms_m_s2: 0.0,
+            noise_seed: 1,
         }
     }
 }
@@ -205,6 +212,10 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     if let Some(s) = &options.structure {
         s.validate()?;
     }
+    let noise = options.sensor_noise_rms_m_s2;
+    if !(noise.is_finite() && noise >= 0.0) {
+        return bad("sensor noise RMS (m/s²)", noise, "[0, ∞)");
+    }
     let mut rec = ForceRecorder {
         outputs: OutputRecorder::with_output(model, &p, n, |m, _t, x, p, y| {
             // The recorder hands the model's own state, parameter and output lengths.
@@ -278,6 +289,9 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     for t in &mut times {
         *t -= t0;
     }
+    if noise > 0.0 {
+        add_sensor_noise(&mut outputs, names.len(), noise, options.noise_seed);
+    }
     Ok(Simulation {
         times,
         outputs,
@@ -285,6 +299,22 @@ pub fn simulate<T: TractionLaw, O: Observer>(
         final_state: x,
         stats,
     })
+}
+
+/// Adds white Gaussian noise of RMS `rms` to the first two channels (`accel_v`, `accel_h`)
+/// of row-major `outputs` with `m` channels (Box–Muller on the seeded generator of the
+/// roughness profiles).
+fn add_sensor_noise(outputs: &mut [f64], m: usize, rms: f64, seed: u64) {
+    let mut state = seed;
+    for row in outputs.chunks_exact_mut(m) {
+        // One Box–Muller pair per sample: the two channels.
+        let u1 = crate::roughness::splitmix(&mut state).max(f64::MIN_POSITIVE);
+        let u2 = crate::roughness::splitmix(&mut state);
+        let r = rms * (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+        row[0] += r * c;
+        row[1] += r * s;
+    }
 }
 
 /// Records the model's outputs and, with a structure, the outer ring's force on the

@@ -346,3 +346,42 @@ fn rotor_modes_transmit_the_imbalance_as_den_hartog_says() {
         assert!(worst < 1e-4, "{shaft} Hz: worst {worst:e}");
     }
 }
+
+#[test]
+fn sensor_noise_has_its_rms_and_channels_are_independent() {
+    use rebearing::SimulationOptions;
+    use rebearing::{simulate, BearingGeometry, BearingModel, BearingModelConfig};
+    let g = BearingGeometry::mb_er16k();
+    let model = BearingModel::new(g, BearingModelConfig::table_1(&g)).unwrap();
+    let clean = SimulationOptions {
+        duration_s: 0.05,
+        settle_s: 0.0,
+        ..SimulationOptions::default()
+    };
+    let noisy = SimulationOptions {
+        sensor_noise_rms_m_s2: 0.1,
+        ..clean.clone()
+    };
+    let a = simulate(&model, &clean, &mut ()).unwrap();
+    let b = simulate(&model, &noisy, &mut ()).unwrap();
+    let diff = |name: &str| -> Vec<f64> {
+        let (x, y) = (a.channel(name).unwrap(), b.channel(name).unwrap());
+        x.iter().zip(&y).map(|(p, q)| q - p).collect()
+    };
+    let (v, h) = (diff("accel_v"), diff("accel_h"));
+    let n = v.len() as f64; // 3840 samples: the RMS estimate's spread is 1/√(2n) = 1.1 %.
+    let rms = |x: &[f64]| (x.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
+    for x in [&v, &h] {
+        assert!((rms(x) / 0.1 - 1.0).abs() < 0.05, "{}", rms(x));
+    }
+    // Correlation between the channels: its spread is 1/√n = 1.6 %.
+    let c = v.iter().zip(&h).map(|(p, q)| p * q).sum::<f64>() / n / (rms(&v) * rms(&h));
+    assert!(c.abs() < 0.08, "{c}");
+    // The displacement channels are untouched.
+    assert_eq!(a.channel("disp_v"), b.channel("disp_v"));
+    let bad = SimulationOptions {
+        sensor_noise_rms_m_s2: -1.0,
+        ..clean
+    };
+    assert!(simulate(&model, &bad, &mut ()).is_err());
+}
