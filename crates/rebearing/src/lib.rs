@@ -52,6 +52,25 @@
 //! lanes ([`BearingModel::rhs_f64`]): a simulated second of the faulty Table 1 bearing at
 //! 76.8 kHz takes about one second on one core. docs/BEARING_MODEL.md has the
 //! measurements.
+//!
+//! The bearing sits in a machine: [`structure`] holds the housing on its frame and the
+//! rotor's imbalance, misalignment and critical speeds; with
+//! [`SimulationOptions::structure`] the recorded accelerations are the housing's (where a
+//! real accelerometer sits). [`Roughness`] adds a distributed rough surface to a race or a
+//! ball, alone or with dents. The dissertation's test rig, from its hammer test and run-up:
+//!
+//! ```
+//! use rebearing::structure::{MachineStructure, RIG_NATURAL_FREQUENCIES_HZ};
+//!
+//! let rig = MachineStructure::rig();
+//! let f = rig.vertical.natural_frequencies_hz(); // Hz, closed form
+//! assert!((f[0] - RIG_NATURAL_FREQUENCIES_HZ[0]).abs() < 1e-9); // 480 Hz
+//! assert!((f[1] - RIG_NATURAL_FREQUENCIES_HZ[1]).abs() < 1e-9); // 2100 Hz
+//! // At its 2100 Hz mode the housing answers a 1 N force with 9.50 m/s² (the peer
+//! // benches/peers/structure_lsim.py's state-space model gives 9.4989).
+//! let a = rig.vertical.accelerance(2100.0).norm();
+//! assert!((a - 9.4989).abs() < 1e-3, "{a}");
+//! ```
 
 #![warn(missing_docs)]
 
