@@ -106,6 +106,17 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
         &with(&["--structure", "granite"]),
         "unknown structure 'granite'",
     );
+    assert_fails(&with(&["--rough", "cage"]), "unknown rough surface 'cage'");
+    assert_fails(
+        &with(&["--rough", "outer", "--rough-rms-um", "0"]),
+        "roughness RMS",
+    );
+    assert_fails(
+        &with(&["--rough", "outer", "--rough-correlation-mm", "1e-9"]),
+        "correlation length",
+    );
+    assert_fails(&with(&["--noise-m-s2", "nan"]), "sensor noise");
+    assert_fails(&with(&["--shaft-mass-kg=-1"]), "shaft mass");
     assert_fails(&with(&["--bearing", "nu-206"]), "unknown bearing");
     assert_fails(&with(&["--speed-hz", "0"]), "shaft speed");
     assert_fails(&with(&["--fs=-5"]), "sampling rate");
