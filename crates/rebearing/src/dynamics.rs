@@ -228,17 +228,24 @@ impl Surface {
 
     /// How far the surface lies below its nominal radius at a contact in direction `n` on a
     /// body turned by `turn` (m): the deepest dent's drop less the roughness height there.
-    #[inline]
+    #[inline(always)]
     pub fn drop<S: Scalar>(&self, n: (S, S), turn: (S, S), r_ball: f64) -> S {
         let mut drop = deepest(&self.dents, n, turn, r_ball);
         if let Some(profile) = &self.rough {
-            // The contact's direction in the body's frame: n turned back by θ.
-            let x = n.0 * turn.0 + n.1 * turn.1;
-            let y = n.1 * turn.0 - n.0 * turn.1;
-            drop -= profile.height(y.atan2(x));
+            drop -= rough_height(profile, n, turn);
         }
         drop
     }
+}
+
+/// The roughness height at a contact in direction `n` on a body turned by `turn`: out of
+/// line, so that the right-hand side of a bearing without roughness keeps its size.
+#[inline(never)]
+fn rough_height<S: Scalar>(profile: &SurfaceProfile, n: (S, S), turn: (S, S)) -> S {
+    // The contact's direction in the body's frame: n turned back by θ.
+    let x = n.0 * turn.0 + n.1 * turn.1;
+    let y = n.1 * turn.0 - n.0 * turn.1;
+    profile.height(y.atan2(x))
 }
 
 /// The faults sorted by the body they sit on.
