@@ -130,26 +130,28 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
     );
 }
 
-#[test]
-fn structure_rig_records_the_housing_and_says_so() {
-    let csv = temp("rig.csv");
+/// Simulates a short record with `extra` options into `name` and returns its metadata.
+fn simulate_meta(name: &str, extra: &[&str]) -> serde_json::Value {
+    let csv = temp(name);
     let path = csv.display().to_string();
-    let (code, _, err) = machdiag(&[
+    let mut args = vec![
         "simulate",
         "--duration-s",
-        "0.01",
-        "--settle-s",
         "0.005",
-        "--structure",
-        "rig",
-        "--out",
-        &path,
+        "--settle-s",
+        "0",
         "--quiet",
-    ]);
+    ];
+    args.extend(extra);
+    args.extend(["--out", path.as_str()]);
+    let (code, _, err) = machdiag(&args);
     assert_eq!(code, 0, "{err}");
-    let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(csv.with_extension("json")).unwrap())
-            .unwrap();
+    serde_json::from_str(&std::fs::read_to_string(csv.with_extension("json")).unwrap()).unwrap()
+}
+
+#[test]
+fn structure_rig_records_the_housing_and_says_so() {
+    let meta = simulate_meta("rig.csv", &["--structure", "rig"]);
     // The dissertation's hammer-test frequencies (§3.3), in both directions.
     for dir in ["vertical", "horizontal"] {
         let f = &meta["structure"][dir]["natural_frequencies_hz"];
@@ -157,41 +159,8 @@ fn structure_rig_records_the_housing_and_says_so() {
         assert!((f[1].as_f64().unwrap() - 2100.0).abs() < 1e-6, "{f}");
     }
     // It is the default; `--structure none` is the bearing model alone.
-    let default = temp("default.csv");
-    let d = default.display().to_string();
-    let (code, _, err) = machdiag(&[
-        "simulate",
-        "--duration-s",
-        "0.005",
-        "--settle-s",
-        "0",
-        "--out",
-        &d,
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(default.with_extension("json")).unwrap())
-            .unwrap();
-    assert!(meta["structure"]["vertical"].is_object());
-    let plain = temp("plain.csv");
-    let p = plain.display().to_string();
-    let (code, _, err) = machdiag(&[
-        "simulate",
-        "--duration-s",
-        "0.005",
-        "--settle-s",
-        "0",
-        "--structure",
-        "none",
-        "--out",
-        &p,
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(plain.with_extension("json")).unwrap())
-            .unwrap();
+    assert!(simulate_meta("default.csv", &[])["structure"]["vertical"].is_object());
+    let meta = simulate_meta("plain.csv", &["--structure", "none"]);
     assert!(meta["structure"].is_null());
     // Table 1's steel ball: π/6 d³ ρ with d = 7.94 mm, ρ = 7750 kg/m³.
     let ball = std::f64::consts::PI / 6.0 * 7.94e-3f64.powi(3) * 7750.0;
