@@ -61,19 +61,11 @@ impl ExampleOptions {
     /// The machine structure `--structure` names (none when absent); exits with a one-line
     /// message and code 2 for an unknown name.
     pub fn structure(&self) -> Option<rebearing::MachineStructure> {
-        match self
-            .structure
-            .as_deref()
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            None | Some("none") => None,
-            Some("rig") => Some(rebearing::MachineStructure::rig()),
-            Some(other) => {
-                eprintln!("error: unknown structure '{other}' (none, rig)");
-                std::process::exit(2);
-            }
-        }
+        let name = self.structure.as_deref().unwrap_or("none");
+        crate::simulation::structure_named(name).unwrap_or_else(|e| {
+            eprintln!("error: {e}");
+            std::process::exit(2);
+        })
     }
 
     /// `out/name`.

@@ -13,7 +13,8 @@ use std::time::Instant;
 use bondgraph_core::integrate::Observer;
 use rebearing::{
     simulate, BearingError, BearingGeometry, BearingModel, BearingModelConfig, Fault,
-    FaultFrequencies, FaultLocation, FaultShape, Roughness, Simulation, SimulationOptions,
+    FaultFrequencies, FaultLocation, FaultShape, MachineStructure, Roughness, Simulation,
+    SimulationOptions,
 };
 use serde_json::{json, Value};
 
@@ -48,6 +49,15 @@ impl FaultSite {
         }
     }
 
+    /// Where on the bearing this site is (`Ball`: ball 0).
+    pub fn location(self) -> FaultLocation {
+        match self {
+            Self::Inner => FaultLocation::InnerRace,
+            Self::Outer => FaultLocation::OuterRace,
+            Self::Ball => FaultLocation::Ball(0),
+        }
+    }
+
     /// Name.
     pub fn name(self) -> &'static str {
         match self {
@@ -55,6 +65,25 @@ impl FaultSite {
             Self::Outer => "outer",
             Self::Ball => "ball",
         }
+    }
+}
+
+/// RMS of the measurement noise `machdiag simulate` and the built-in demo add (m/s²): the
+/// order of a general-purpose 100 mV/g accelerometer's broadband noise (about 10⁻⁴ g).
+pub const DEFAULT_SENSOR_NOISE_M_S2: f64 = 1.5e-3;
+
+/// The machine structure `name` (any case) names, as `simulate --structure` and the
+/// examples' `--structure` take it: `rig` ([`MachineStructure::rig`]) or `none` (a rigid
+/// foundation).
+///
+/// # Errors
+///
+/// For another name, the message `unknown structure 'NAME' (none, rig)`.
+pub fn structure_named(name: &str) -> Result<Option<MachineStructure>, String> {
+    match name.to_ascii_lowercase().as_str() {
+        "none" => Ok(None),
+        "rig" => Ok(Some(MachineStructure::rig())),
+        other => Err(format!("unknown structure '{other}' (none, rig)")),
     }
 }
 
@@ -221,11 +250,8 @@ impl BearingScenario {
                     range: "finite",
                 });
             }
-            let (location, surface) = match f.site {
-                FaultSite::Inner => (FaultLocation::InnerRace, g.inner_raceway_diameter_m()),
-                FaultSite::Outer => (FaultLocation::OuterRace, g.outer_raceway_diameter_m()),
-                FaultSite::Ball => (FaultLocation::Ball(0), g.ball_diameter_m()),
-            };
+            let location = f.site.location();
+            let surface = location.surface_diameter_m(&g);
             // The model measures angles from +x with y up; the load line is −y.
             let angle = (f.location_deg - 90.0).to_radians();
             config.faults.push(Fault::new(
@@ -240,11 +266,7 @@ impl BearingScenario {
         }
         for r in &self.roughness {
             config.roughness.push(Roughness {
-                location: match r.site {
-                    FaultSite::Inner => FaultLocation::InnerRace,
-                    FaultSite::Outer => FaultLocation::OuterRace,
-                    FaultSite::Ball => FaultLocation::Ball(0),
-                },
+                location: r.site.location(),
                 rms_m: r.rms_um * 1e-6,
                 correlation_length_m: r.correlation_length_mm * 1e-3,
                 seed: r.seed,

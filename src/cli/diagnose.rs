@@ -11,7 +11,7 @@ use machdiag::featureplot::{
     FaultFrequencies, FaultKind, Feature, Verdict,
 };
 use machdiag::figures::{diagnosis_figure, fused_figure};
-use machdiag::simulation::{BearingScenario, FaultSite};
+use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
 use serde_json::json;
 
 use super::say;
@@ -129,8 +129,7 @@ fn demo() -> Result<(Vec<f64>, f64, f64), CliError> {
     let (width_mm, depth_mm) = FaultSite::Inner.default_size_mm();
     let mut scenario = BearingScenario::with_fault(FaultSite::Inner, width_mm, depth_mm, 0.0);
     scenario.options.structure = Some(MachineStructure::rig());
-    // `simulate`'s default accelerometer noise.
-    scenario.options.sensor_noise_rms_m_s2 = 1.5e-3;
+    scenario.options.sensor_noise_rms_m_s2 = DEFAULT_SENSOR_NOISE_M_S2;
     let run = scenario.run(&mut ())?;
     let (vertical, _) = run.accelerations();
     Ok((vertical, scenario.options.fs, scenario.speed_hz))

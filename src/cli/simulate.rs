@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use bondgraph_core::integrate::{Control, Observer, Stats};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use machdiag::bearing::{MachineStructure, SimulationOptions, Solver};
+use machdiag::bearing::{SimulationOptions, Solver};
 use machdiag::simulation::{
-    write_csv, write_wav, BearingScenario, FaultSite, FaultSpec, RoughnessSpec,
+    structure_named, write_csv, write_wav, BearingScenario, FaultSite, FaultSpec, RoughnessSpec,
+    DEFAULT_SENSOR_NOISE_M_S2,
 };
 
 use super::{write_file, CliError};
@@ -80,7 +81,7 @@ pub struct SimulateArgs {
     /// RMS of white measurement noise added to the recorded accelerations (m/s²): the order
     /// of a general-purpose 100 mV/g accelerometer's broadband noise (about 1e-4 g) by
     /// default; 0 for the model's output alone.
-    #[arg(long, default_value_t = 1.5e-3)]
+    #[arg(long, default_value_t = DEFAULT_SENSOR_NOISE_M_S2)]
     pub noise_m_s2: f64,
     /// Seed of the measurement noise.
     #[arg(long, default_value_t = 1)]
@@ -140,15 +141,7 @@ impl SimulateArgs {
                 Solver::names()
             ))
         })?;
-        let structure = match self.structure.to_ascii_lowercase().as_str() {
-            "none" => None,
-            "rig" => Some(MachineStructure::rig()),
-            other => {
-                return Err(CliError::Usage(format!(
-                    "unknown structure '{other}' (none, rig)"
-                )))
-            }
-        };
+        let structure = structure_named(&self.structure).map_err(CliError::Usage)?;
         Ok(BearingScenario {
             bearing: self.bearing.clone(),
             faults,

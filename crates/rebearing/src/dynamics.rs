@@ -263,6 +263,15 @@ impl PlacedFaults {
         self.inner.is_empty() && self.outer.is_empty() && self.balls.iter().all(Surface::is_empty)
     }
 
+    /// The surface at `location`, `None` for a ball beyond the bearing's.
+    fn surface_mut(&mut self, location: FaultLocation) -> Option<&mut Surface> {
+        match location {
+            FaultLocation::InnerRace => Some(&mut self.inner),
+            FaultLocation::OuterRace => Some(&mut self.outer),
+            FaultLocation::Ball(k) => self.balls.get_mut(k),
+        }
+    }
+
     fn new(
         faults: &[Fault],
         roughness: &[Roughness],
@@ -273,20 +282,15 @@ impl PlacedFaults {
             ..Self::default()
         };
         for r in roughness {
-            let (surface, radius) = match r.location {
-                FaultLocation::InnerRace => (&mut p.inner, g.inner_raceway_diameter_m() / 2.0),
-                FaultLocation::OuterRace => (&mut p.outer, g.outer_raceway_diameter_m() / 2.0),
-                FaultLocation::Ball(k) => match p.balls.get_mut(k) {
-                    Some(b) => (b, g.ball_diameter_m() / 2.0),
-                    None => {
-                        return Err(BearingError::InvalidGeometry {
-                            reason: format!(
-                                "roughness on ball {k}, but there are {} balls",
-                                g.balls()
-                            ),
-                        })
-                    }
-                },
+            let Some(surface) = p.surface_mut(r.location) else {
+                // Only a ball's index can lie outside the bearing.
+                let k = match r.location {
+                    FaultLocation::Ball(k) => k,
+                    _ => unreachable!("races always exist"),
+                };
+                return Err(BearingError::InvalidGeometry {
+                    reason: format!("roughness on ball {k}, but there are {} balls", g.balls()),
+                });
             };
             if surface.rough.is_some() {
                 return Err(BearingError::InvalidGeometry {
@@ -296,22 +300,15 @@ impl PlacedFaults {
                     ),
                 });
             }
+            let radius = r.location.surface_diameter_m(g) / 2.0;
             surface.rough = Some(Arc::new(SurfaceProfile::generate(r, radius)?));
         }
         for f in faults {
-            match f.location {
-                FaultLocation::InnerRace => p
-                    .inner
-                    .dents
-                    .push(PlacedFault::new(*f, g.inner_raceway_diameter_m() / 2.0)),
-                FaultLocation::OuterRace => p
-                    .outer
-                    .dents
-                    .push(PlacedFault::new(*f, g.outer_raceway_diameter_m() / 2.0)),
-                FaultLocation::Ball(k) => p.balls[k]
-                    .dents
-                    .push(PlacedFault::new(*f, g.ball_diameter_m() / 2.0)),
-            }
+            let radius = f.location.surface_diameter_m(g) / 2.0;
+            p.surface_mut(f.location)
+                .expect("fault locations are checked against the ball count before")
+                .dents
+                .push(PlacedFault::new(*f, radius));
         }
         Ok(p)
     }

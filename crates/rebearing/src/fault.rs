@@ -41,6 +41,18 @@ pub enum FaultLocation {
     Ball(usize),
 }
 
+impl FaultLocation {
+    /// The diameter (m) of the surface this location is on in `g`: the raceway's or the
+    /// ball's.
+    pub fn surface_diameter_m(self, g: &crate::geometry::BearingGeometry) -> f64 {
+        match self {
+            Self::InnerRace => g.inner_raceway_diameter_m(),
+            Self::OuterRace => g.outer_raceway_diameter_m(),
+            Self::Ball(_) => g.ball_diameter_m(),
+        }
+    }
+}
+
 /// A localized fault.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fault {

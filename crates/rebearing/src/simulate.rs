@@ -358,30 +358,21 @@ fn with_structure<T: TractionLaw>(
         )
     };
     let mut result = Vec::with_capacity(samples * (m + 4));
-    let mut steppers = match samples {
-        0 => None,
-        _ => {
-            let f0 = total(0);
-            Some((
-                ChainStepper::new(&structure.vertical, options.fs, f0.0)?,
-                ChainStepper::new(&structure.horizontal, options.fs, f0.1)?,
-            ))
+    if samples > 0 {
+        let f0 = total(0);
+        let mut v = ChainStepper::new(&structure.vertical, options.fs, f0.0)?;
+        let mut h = ChainStepper::new(&structure.horizontal, options.fs, f0.1)?;
+        for (i, row) in outputs.chunks_exact(m).enumerate() {
+            let f = total(i);
+            if i > 0 {
+                v.step(f.0);
+                h.step(f.1);
+            }
+            result.push(v.output().0);
+            result.push(h.output().0);
+            result.extend_from_slice(&row[2..]);
+            result.extend_from_slice(&[row[0], row[1], f.0, f.1]);
         }
-    };
-    for i in 0..samples {
-        let row = &outputs[i * m..(i + 1) * m];
-        let f = total(i);
-        let Some((v, h)) = steppers.as_mut() else {
-            break;
-        };
-        if i > 0 {
-            v.step(f.0);
-            h.step(f.1);
-        }
-        result.push(v.output().0);
-        result.push(h.output().0);
-        result.extend_from_slice(&row[2..]);
-        result.extend_from_slice(&[row[0], row[1], f.0, f.1]);
     }
     names.extend(
         [

@@ -41,7 +41,7 @@
 
 use bondgraph_core::bond_graph::{BondGraph, BondGraphModel, Entry, NoLaw, Quantity};
 use bondgraph_core::{Scalar, System};
-use nalgebra::{Matrix4, SMatrix, Vector4};
+use nalgebra::{DMatrix, Matrix4, SMatrix, Vector4};
 use num_complex::Complex64;
 
 use crate::error::BearingError;
@@ -72,6 +72,63 @@ fn positive(name: &'static str, value: f64) -> Result<(), BearingError> {
             value,
             range: "(0, ∞)",
         })
+    }
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<(), BearingError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(BearingError::InvalidOperatingPoint {
+            name,
+            value,
+            range: "[0, ∞)",
+        })
+    }
+}
+
+/// A force on the housing must be finite.
+fn finite_force(value: f64) -> Result<(), BearingError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(BearingError::InvalidOperatingPoint {
+            name: "force on the housing (N)",
+            value,
+            range: "finite",
+        })
+    }
+}
+
+/// The exact step of ẋ = A x + B u over an interval T with u linear in between (first-order
+/// hold, the ramp-invariant equivalent: Franklin, Powell & Workman §6.3.2):
+/// x₁ = Φ x₀ + Γ₀ u₀ + Γ₁ (u₁ − u₀), read off the exponential of the augmented matrix
+/// [[AT, BT, 0], [0, 0, 1], [0, 0, 0]].
+#[derive(Debug, Clone)]
+struct FirstOrderHold<const N: usize> {
+    phi: SMatrix<f64, N, N>,
+    gamma0: SMatrix<f64, N, 1>,
+    gamma1: SMatrix<f64, N, 1>,
+}
+
+impl<const N: usize> FirstOrderHold<N> {
+    fn new(a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, 1>, dt: f64) -> Self {
+        let mut m = DMatrix::<f64>::zeros(N + 2, N + 2);
+        m.view_mut((0, 0), (N, N)).copy_from(&(a * dt));
+        m.view_mut((0, N), (N, 1)).copy_from(&(b * dt));
+        m[(N, N + 1)] = 1.0;
+        let e = m.exp();
+        Self {
+            phi: e.fixed_view::<N, N>(0, 0).into(),
+            gamma0: e.fixed_view::<N, 1>(0, N).into(),
+            gamma1: e.fixed_view::<N, 1>(0, N + 1).into(),
+        }
+    }
+
+    /// The state one interval on, from `x` under the input going from `u` to `u_next`.
+    #[inline]
+    fn step(&self, x: &SMatrix<f64, N, 1>, u: f64, u_next: f64) -> SMatrix<f64, N, 1> {
+        self.phi * x + self.gamma0 * u + self.gamma1 * (u_next - u)
     }
 }
 
@@ -173,19 +230,8 @@ impl HousingChain {
             "frame-to-foundation stiffness (N/m)",
             self.frame_stiffness_n_m,
         )?;
-        for (name, v) in [
-            ("Rayleigh mass coefficient α (1/s)", self.rayleigh_alpha),
-            ("Rayleigh stiffness coefficient β (s)", self.rayleigh_beta),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(BearingError::InvalidOperatingPoint {
-                    name,
-                    value: v,
-                    range: "[0, ∞)",
-                });
-            }
-        }
-        Ok(())
+        non_negative("Rayleigh mass coefficient α (1/s)", self.rayleigh_alpha)?;
+        non_negative("Rayleigh stiffness coefficient β (s)", self.rayleigh_beta)
     }
 
     /// The undamped natural frequencies (Hz), lower first, in closed form.
@@ -312,13 +358,23 @@ impl RotorExcitation {
         modes: [RotorMode::NONE; 2],
     };
 
+    /// The share of the imbalance that reaches the housing directly, not through a mode.
+    fn direct_share(&self) -> f64 {
+        1.0 - self.modes.iter().map(|m| m.share).sum::<f64>()
+    }
+
+    /// The misalignment's force (N, each direction) at shaft angle `phase` (rad).
+    fn misalignment(&self, phase: f64) -> f64 {
+        self.misalignment_1x_n * phase.cos() + self.misalignment_2x_n * (2.0 * phase).cos()
+    }
+
     /// The steady-state forces (vertical, horizontal) (N) at time `t_s` for the shaft
     /// turning steadily at `shaft_hz`, the imbalance at angle 0 (horizontal) at t = 0: the
     /// imbalance through the modes' transmissibilities, the misalignment directly.
     pub fn force(&self, shaft_hz: f64, t_s: f64) -> (f64, f64) {
         let w = std::f64::consts::TAU * shaft_hz;
         let phase = w * t_s;
-        let direct = 1.0 - self.modes.iter().map(|m| m.share).sum::<f64>();
+        let direct = self.direct_share();
         let t = self
             .modes
             .iter()
@@ -329,24 +385,14 @@ impl RotorExcitation {
         // U Ω² e^{iφ} times the transmissibility: horizontal the real part, vertical the
         // imaginary (the force rotates with the shaft).
         let f = t * Complex64::from_polar(self.imbalance_kg_m * w * w, phase);
-        let m = self.misalignment_1x_n * phase.cos() + self.misalignment_2x_n * (2.0 * phase).cos();
+        let m = self.misalignment(phase);
         (f.im + m, f.re + m)
     }
 
     fn validate(&self) -> Result<(), BearingError> {
-        for (name, v) in [
-            ("imbalance (kg·m)", self.imbalance_kg_m),
-            ("misalignment force at 1× (N)", self.misalignment_1x_n),
-            ("misalignment force at 2× (N)", self.misalignment_2x_n),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(BearingError::InvalidOperatingPoint {
-                    name,
-                    value: v,
-                    range: "[0, ∞)",
-                });
-            }
-        }
+        non_negative("imbalance (kg·m)", self.imbalance_kg_m)?;
+        non_negative("misalignment force at 1× (N)", self.misalignment_1x_n)?;
+        non_negative("misalignment force at 2× (N)", self.misalignment_2x_n)?;
         let mut total = 0.0;
         for m in &self.modes {
             if !(m.share.is_finite() && (0.0..=1.0).contains(&m.share)) {
@@ -359,13 +405,7 @@ impl RotorExcitation {
             total += m.share;
             if m.share > 0.0 {
                 positive("rotor critical speed (Hz)", m.critical_speed_hz)?;
-                if !(m.damping_ratio > 0.0 && m.damping_ratio.is_finite()) {
-                    return Err(BearingError::InvalidOperatingPoint {
-                        name: "rotor mode's damping ratio",
-                        value: m.damping_ratio,
-                        range: "(0, ∞)",
-                    });
-                }
+                positive("rotor mode's damping ratio", m.damping_ratio)?;
             }
         }
         if total > 1.0 + 1e-12 {
@@ -386,7 +426,9 @@ impl RotorExcitation {
 pub struct RotorStepper {
     rotor: RotorExcitation,
     dt: f64,
-    /// Per mode and direction (horizontal, vertical): Φ, Γ₀, Γ₁, state, last input.
+    /// The imbalance's share that bypasses the modes.
+    direct: f64,
+    /// Per mode: its discretisation, output row, share, and per direction its state.
     modes: Vec<ModeStepper>,
     phase: f64,
     speed_hz: f64,
@@ -394,9 +436,7 @@ pub struct RotorStepper {
 
 #[derive(Debug, Clone)]
 struct ModeStepper {
-    phi: SMatrix<f64, 2, 2>,
-    gamma0: SMatrix<f64, 2, 1>,
-    gamma1: SMatrix<f64, 2, 1>,
+    hold: FirstOrderHold<2>,
     out: [f64; 2],
     share: f64,
     /// (horizontal, vertical) states and inputs.
@@ -420,15 +460,8 @@ impl RotorStepper {
             .filter(|m| m.share > 0.0)
             .map(|m| {
                 let (a, b, out) = m.matrices();
-                let mut big = SMatrix::<f64, 4, 4>::zeros();
-                big.fixed_view_mut::<2, 2>(0, 0).copy_from(&(a * dt));
-                big.fixed_view_mut::<2, 1>(0, 2).copy_from(&(b * dt));
-                big[(2, 3)] = 1.0;
-                let e = big.exp();
                 ModeStepper {
-                    phi: e.fixed_view::<2, 2>(0, 0).into(),
-                    gamma0: e.fixed_view::<2, 1>(0, 2).into(),
-                    gamma1: e.fixed_view::<2, 1>(0, 3).into(),
+                    hold: FirstOrderHold::new(&a, &b, dt),
                     out,
                     share: m.share,
                     x: [SMatrix::zeros(); 2],
@@ -439,6 +472,7 @@ impl RotorStepper {
         Ok(Self {
             rotor: *rotor,
             dt,
+            direct: rotor.direct_share(),
             modes,
             phase: 0.0,
             speed_hz: 0.0,
@@ -454,17 +488,15 @@ impl RotorStepper {
         self.speed_hz = shaft_hz;
         let u = self.rotor.imbalance_kg_m * w * w;
         let input = [u * self.phase.cos(), u * self.phase.sin()];
-        let direct = 1.0 - self.modes.iter().map(|m| m.share).sum::<f64>();
-        let mut force = [direct * input[0], direct * input[1]];
+        let mut force = [self.direct * input[0], self.direct * input[1]];
         for m in &mut self.modes {
             for d in 0..2 {
-                m.x[d] = m.phi * m.x[d] + m.gamma0 * m.u[d] + m.gamma1 * (input[d] - m.u[d]);
+                m.x[d] = m.hold.step(&m.x[d], m.u[d], input[d]);
                 m.u[d] = input[d];
                 force[d] += m.share * (m.out[0] * m.x[d][0] + m.out[1] * m.x[d][1]);
             }
         }
-        let mis = self.rotor.misalignment_1x_n * self.phase.cos()
-            + self.rotor.misalignment_2x_n * (2.0 * self.phase).cos();
+        let mis = self.rotor.misalignment(self.phase);
         (force[1] + mis, force[0] + mis)
     }
 }
@@ -533,9 +565,7 @@ impl MachineStructure {
 /// non-allocating kernel behind [`housing_response`].
 #[derive(Debug, Clone)]
 pub struct ChainStepper {
-    phi: Matrix4<f64>,
-    gamma0: Vector4<f64>,
-    gamma1: Vector4<f64>,
+    hold: FirstOrderHold<4>,
     a: Matrix4<f64>,
     b: Vector4<f64>,
     x: Vector4<f64>,
@@ -552,29 +582,20 @@ impl ChainStepper {
     pub fn new(chain: &HousingChain, fs: f64, initial_force_n: f64) -> Result<Self, BearingError> {
         chain.validate()?;
         positive("sampling rate (Hz)", fs)?;
-        if !initial_force_n.is_finite() {
-            return Err(BearingError::InvalidOperatingPoint {
-                name: "force on the housing (N)",
-                value: initial_force_n,
-                range: "finite",
-            });
-        }
+        finite_force(initial_force_n)?;
         let (a, b) = chain.state_matrices();
-        let dt = 1.0 / fs;
-        let mut m = SMatrix::<f64, 6, 6>::zeros();
-        m.fixed_view_mut::<4, 4>(0, 0).copy_from(&(a * dt));
-        m.fixed_view_mut::<4, 1>(0, 4).copy_from(&(b * dt));
-        m[(4, 5)] = 1.0;
-        let e = m.exp();
-        let q2 = initial_force_n / chain.frame_stiffness_n_m;
-        let q1 = q2 + initial_force_n / chain.housing_stiffness_n_m;
+        // The static equilibrium: the frame deflects by F/k₂, the housing by F/k₁ more.
+        let x = Vector4::new(
+            chain.static_displacement(initial_force_n),
+            initial_force_n / chain.frame_stiffness_n_m,
+            0.0,
+            0.0,
+        );
         Ok(Self {
-            phi: e.fixed_view::<4, 4>(0, 0).into(),
-            gamma0: e.fixed_view::<4, 1>(0, 4).into(),
-            gamma1: e.fixed_view::<4, 1>(0, 5).into(),
+            hold: FirstOrderHold::new(&a, &b, 1.0 / fs),
             a,
             b,
-            x: Vector4::new(q1, q2, 0.0, 0.0),
+            x,
             force: initial_force_n,
         })
     }
@@ -587,9 +608,7 @@ impl ChainStepper {
 
     /// Advances one sample to the force `next_force_n` (linear in between).
     pub fn step(&mut self, next_force_n: f64) {
-        self.x = self.phi * self.x
-            + self.gamma0 * self.force
-            + self.gamma1 * (next_force_n - self.force);
+        self.x = self.hold.step(&self.x, self.force, next_force_n);
         self.force = next_force_n;
     }
 
@@ -617,13 +636,7 @@ pub fn housing_response(
     let mut out = Vec::with_capacity(force_n.len());
     out.push(stepper.output().0);
     for &f in &force_n[1..] {
-        if !f.is_finite() {
-            return Err(BearingError::InvalidOperatingPoint {
-                name: "force on the housing (N)",
-                value: f,
-                range: "finite",
-            });
-        }
+        finite_force(f)?;
         stepper.step(f);
         out.push(stepper.output().0);
     }
