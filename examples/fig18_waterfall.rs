@@ -20,10 +20,9 @@ use machdiag::bearing::structure::{
     RIG_NATURAL_FREQUENCIES_HZ,
 };
 use machdiag::example_support::{print_table, ExampleOptions};
+use machdiag::featureplot::spectral::welch_psd;
 use machdiag::plot::{write_svg, HeatMap, LinePlot, Panel, Series};
 use rand_distr::{Distribution, Normal};
-use rustfft::num_complex::Complex64;
-use rustfft::FftPlanner;
 use serde_json::json;
 
 /// Top speed (Hz) and the broadband force's RMS (N).
@@ -50,26 +49,21 @@ fn main() {
         accel.push(housing.output().0);
     }
 
-    // Spectrogram: Hann windows, hop = window, amplitude spectrum in dB re 1 m/s².
+    // Spectrogram: one Welch segment per window (periodic Hann, hop = window), as
+    // amplitude in dB re 1 m/s². For the periodic Hann window (Σw = N/2, Σw² = 3N/8) a
+    // sine's one-sided PSD bin P gives its amplitude as √(3 P Δf).
     let w = (window_s * fs) as usize;
-    let hann: Vec<f64> = (0..w)
-        .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / w as f64).cos())
-        .collect();
-    let gain: f64 = hann.iter().sum::<f64>() / 2.0;
-    let fft = FftPlanner::<f64>::new().plan_fft_forward(w);
     let df = fs / w as f64;
     let top_bin = (2500.0 / df) as usize;
     let mut cells = Vec::new();
     let mut order_up = Vec::new();
     for (k, chunk) in accel.chunks_exact(w).enumerate() {
-        let mut buf: Vec<Complex64> = chunk
-            .iter()
-            .zip(&hann)
-            .map(|(x, h)| Complex64::new(x * h, 0.0))
-            .collect();
-        fft.process(&mut buf);
+        let psd = welch_psd(chunk, fs, w).expect("a window is one segment");
         let t0 = k as f64 * window_s;
-        let amp: Vec<f64> = buf[..=top_bin].iter().map(|c| c.norm() / gain).collect();
+        let amp: Vec<f64> = psd.values[..=top_bin]
+            .iter()
+            .map(|p| (3.0 * p * df).sqrt())
+            .collect();
         for (b, a) in amp.iter().enumerate().skip(1) {
             let f = b as f64 * df;
             cells.push((
