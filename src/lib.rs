@@ -25,4 +25,5 @@ pub mod example_support;
 pub mod figures;
 pub mod input;
 pub mod plot;
+pub mod report;
 pub mod simulation;

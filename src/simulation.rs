@@ -14,7 +14,7 @@ use bondgraph_core::integrate::Observer;
 use rebearing::{
     simulate, BearingError, BearingGeometry, BearingModel, BearingModelConfig, Fault,
     FaultFrequencies, FaultLocation, FaultShape, MachineStructure, Roughness, Simulation,
-    SimulationOptions,
+    SimulationOptions, Solver,
 };
 use serde_json::{json, Value};
 
@@ -85,6 +85,33 @@ pub fn structure_named(name: &str) -> Result<Option<MachineStructure>, String> {
         "rig" => Ok(Some(MachineStructure::rig())),
         other => Err(format!("unknown structure '{other}' (none, rig)")),
     }
+}
+
+/// The fault site `name` names (`inner`, `outer`, `ball`, any case), as `simulate --fault`
+/// and `--rough` take it; `what` names the option in the message.
+///
+/// # Errors
+///
+/// For another name, `unknown WHAT 'NAME' (...)` with the accepted names (a fault also
+/// accepts `none`, which the caller handles).
+pub fn fault_site_named(name: &str, what: &str) -> Result<FaultSite, String> {
+    FaultSite::from_name(name).ok_or_else(|| {
+        let choices = if what == "fault" {
+            "none, inner, outer, ball"
+        } else {
+            "inner, outer, ball"
+        };
+        format!("unknown {what} '{name}' ({choices})")
+    })
+}
+
+/// The integrator `name` names, as `simulate --solver` takes it.
+///
+/// # Errors
+///
+/// For another name, `unknown solver 'NAME' (...)` with the solvers' names.
+pub fn solver_named(name: &str) -> Result<Solver, String> {
+    Solver::from_name(name).ok_or_else(|| format!("unknown solver '{name}' ({})", Solver::names()))
 }
 
 /// A rough surface of a scenario (docs/BEARING_MODEL.md, Rough surfaces).
@@ -289,6 +316,35 @@ impl BearingScenario {
             simulation,
             wall_time_s: start.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The fault lines the output's sampling rate cannot hold: one message per fault whose
+    /// third harmonic lies above the Nyquist frequency (the lines alias). Empty when all
+    /// fit or the bearing is unknown (the run reports that).
+    pub fn aliasing_warnings(&self) -> Vec<String> {
+        let Ok(freqs) = self
+            .geometry()
+            .and_then(|g| FaultFrequencies::of(&g, self.speed_hz))
+        else {
+            return Vec::new();
+        };
+        let nyquist = self.options.fs / 2.0;
+        self.faults
+            .iter()
+            .filter_map(|f| {
+                let (name, hz) = match f.site {
+                    FaultSite::Inner => ("BPFI", freqs.bpfi_hz),
+                    FaultSite::Outer => ("BPFO", freqs.bpfo_hz),
+                    FaultSite::Ball => ("ball fault frequency", freqs.ball_fault_hz),
+                };
+                (3.0 * hz > nyquist).then(|| {
+                    format!(
+                        "{name} {hz:.1} Hz: its 3rd harmonic is above the output's Nyquist \
+                         frequency {nyquist} Hz; the fault lines alias"
+                    )
+                })
+            })
+            .collect()
     }
 
     /// JSON metadata of a finished run: geometry, fault frequencies, faults, options,

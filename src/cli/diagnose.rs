@@ -7,12 +7,11 @@ use machdiag::bearing::MachineStructure;
 use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::{
-    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig,
-    FaultFrequencies, FaultKind, Feature, Verdict,
+    AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, Feature, Verdict,
 };
 use machdiag::figures::{diagnosis_figure, fused_figure};
+use machdiag::report::{feature_plot_json, figure_title, fused_json, no_signal_json};
 use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
-use serde_json::json;
 
 use super::say;
 use super::{load, parse_feature, BearingArgs, CliError, InputArgs};
@@ -229,21 +228,11 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     pipeline.kurtogram = true;
     let report = pipeline.run(&samples, fs)?;
     if let Some(path) = &args.plot {
-        let (lo, hi) = pipeline.speed.range_hz();
-        let name = Path::new(&source)
-            .file_name()
-            .map_or(source.clone(), |n| n.to_string_lossy().into_owned());
-        let title = format!(
-            "{name} ({:.0}-{:.0} rpm, {} balls, {} Hz)",
-            lo * 60.0,
-            hi * 60.0,
-            pipeline.kinematics.balls(),
-            fs
-        );
+        let title = figure_title(&source, &pipeline, fs);
         fused_figure(path, &title, &samples, fs, &report, &unit_label(&args))?;
     }
     if args.json {
-        let mut v = fused_json(&source, &samples, fs, &pipeline, &report);
+        let mut v = fused_json(&source, samples.len(), fs, &pipeline, &report);
         v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
         print_json(&v);
     } else {
@@ -280,12 +269,6 @@ fn print_json(v: &serde_json::Value) {
     say!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
 }
 
-/// The `fault_frequencies_hz` object of both JSON schemas.
-fn fault_frequencies_json(f: &FaultFrequencies) -> serde_json::Value {
-    json!({"shaft": f.shaft_hz, "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz,
-        "ball_fault": f.ball_fault_hz, "bsf": f.bsf_hz, "ftf": f.ftf_hz})
-}
-
 fn report_no_signal(
     args: &DiagnoseArgs,
     source: &str,
@@ -294,70 +277,12 @@ fn report_no_signal(
     mean: f64,
 ) -> Result<(), CliError> {
     if args.json {
-        print_json(&json!({
-            "schema": "machdiag.diagnosis/2",
-            "source": source,
-            "samples": samples.len(),
-            "sampling_hz": fs,
-            "verdict": "no_signal",
-            "reason": format!("no vibration: the signal is constant ({mean}) - check the sensor"),
-        }));
+        print_json(&no_signal_json(source, samples.len(), fs, mean));
     } else {
         say!("source:   {source}");
         say!("verdict:  no_signal (no vibration: the signal is constant at {mean} - check the sensor)");
     }
     Ok(())
-}
-
-fn fused_json(
-    source: &str,
-    samples: &[f64],
-    fs: f64,
-    pipeline: &BearingDiagnosis,
-    r: &DiagnosisReport,
-) -> serde_json::Value {
-    let f = &r.fault_frequencies;
-    let d = &r.decision;
-    let reported: Vec<&str> = d
-        .faults
-        .iter()
-        .filter(|x| x.reported)
-        .map(|x| x.kind.name())
-        .collect();
-    json!({
-        "schema": "machdiag.diagnosis/2",
-        "source": source,
-        "samples": samples.len(),
-        "sampling_hz": fs,
-        "verdict": d.verdict.name(),
-        "margin": d.margin,
-        "faults": reported,
-        "decision": d.faults,
-        "speed": {
-            "given": pipeline.speed,
-            "shaft_hz_used": r.shaft_hz,
-            "shaft_harmonics_estimate_hz": r.speed.estimated_hz,
-            "shaft_harmonics_evidence_bits": r.speed.evidence_bits,
-            "shaft_harmonics_confident": r.speed.confident,
-            "from_fault_lines_hz": d.faults.first().and_then(|x| {
-                let m = r.methods.iter().find(|m| m.method == x.method)?;
-                let ff = m.fault(x.kind)?;
-                let order = match x.kind {
-                    FaultKind::InnerRace => f.bpfi_hz,
-                    FaultKind::OuterRace => f.bpfo_hz,
-                    FaultKind::Ball => f.ball_fault_hz,
-                } / f.shaft_hz;
-                (x.reported).then_some(ff.fundamental_hz / order)
-            }),
-        },
-        "kurtogram_band": r.band.map(|b| json!({"center_hz": b.center_hz,
-            "bandwidth_hz": b.bandwidth_hz, "level": b.level, "kurtosis": b.kurtosis})),
-        "methods": r.methods,
-        "feature_plot_skipped": r.feature_plot_skipped,
-        "fault_frequencies_hz": fault_frequencies_json(f),
-        "search_hz": r.searches.iter().map(|s| (s.kind.name().to_string(),
-            json!([s.fundamental_hz.0, s.fundamental_hz.1]))).collect::<serde_json::Map<_, _>>(),
-    })
 }
 
 fn print_fused(
@@ -506,58 +431,17 @@ fn run_feature_plot(
         )?;
     }
     if args.json {
-        print_json(&to_json(source, samples, fs, &analysis, &result));
+        print_json(&feature_plot_json(
+            source,
+            samples.len(),
+            fs,
+            &analysis,
+            &result,
+        ));
     } else {
         print_report(source, samples, fs, &analysis, &result);
     }
     Ok(())
-}
-
-/// The documented JSON schema (`docs/CLI.md`).
-fn to_json(
-    source: &str,
-    samples: &[f64],
-    fs: f64,
-    analysis: &BearingAnalysis,
-    r: &AnalysisResult,
-) -> serde_json::Value {
-    let f = &r.fault_frequencies;
-    let indicators: serde_json::Map<String, serde_json::Value> = r
-        .diagnosis
-        .indicators
-        .iter()
-        .map(|i| {
-            (
-                i.name.clone(),
-                json!({"value": i.value, "percent": i.percent, "center_hz": i.center_hz,
-                    "half_width_hz": i.half_width_hz, "peak_frequency_hz": i.peak_frequency_hz,
-                    "above_threshold": i.above_threshold}),
-            )
-        })
-        .collect();
-    json!({
-        "schema": "machdiag.diagnosis/1",
-        "source": source,
-        "samples": samples.len(),
-        "sampling_hz": fs,
-        "analysed_sampling_hz": r.sampling_hz,
-        "shaft_hz": analysis.shaft_hz,
-        "feature": analysis.feature.name(),
-        "preprocessing": {
-            "whiten": analysis.preprocessing.whiten,
-            "derivative": analysis.preprocessing.derivative,
-            "decimation": analysis.preprocessing.decimation,
-            "window_s": analysis.window_s,
-        },
-        "residual": r.residual.is_some(),
-        "verdict": r.diagnosis.verdict.name(),
-        "faults": r.diagnosis.faults,
-        "severity": r.diagnosis.severity,
-        "threshold": r.diagnosis.threshold,
-        "search_hz": [r.diagnosis.search_hz.0, r.diagnosis.search_hz.1],
-        "indicators": indicators,
-        "fault_frequencies_hz": fault_frequencies_json(f),
-    })
 }
 
 fn print_report(

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use bondgraph_core::integrate::{Control, Observer, Stats};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use machdiag::bearing::{SimulationOptions, Solver};
+use machdiag::bearing::SimulationOptions;
 use machdiag::simulation::{
-    structure_named, write_csv, write_wav, BearingScenario, FaultSite, FaultSpec, RoughnessSpec,
-    DEFAULT_SENSOR_NOISE_M_S2,
+    fault_site_named, solver_named, structure_named, write_csv, write_wav, BearingScenario,
+    FaultSpec, RoughnessSpec, DEFAULT_SENSOR_NOISE_M_S2,
 };
 
 use super::{write_file, CliError};
@@ -109,9 +109,7 @@ impl SimulateArgs {
             if name.eq_ignore_ascii_case("none") {
                 continue;
             }
-            let site = FaultSite::from_name(name).ok_or_else(|| {
-                CliError::Usage(format!("unknown fault '{name}' (none, inner, outer, ball)"))
-            })?;
+            let site = fault_site_named(name, "fault").map_err(CliError::Usage)?;
             let (w, d) = site.default_size_mm();
             faults.push(FaultSpec {
                 site,
@@ -122,11 +120,7 @@ impl SimulateArgs {
         }
         let mut roughness = Vec::new();
         for (i, name) in self.rough.iter().enumerate() {
-            let site = FaultSite::from_name(name).ok_or_else(|| {
-                CliError::Usage(format!(
-                    "unknown rough surface '{name}' (inner, outer, ball)"
-                ))
-            })?;
+            let site = fault_site_named(name, "rough surface").map_err(CliError::Usage)?;
             roughness.push(RoughnessSpec {
                 site,
                 rms_um: self.rough_rms_um,
@@ -134,13 +128,7 @@ impl SimulateArgs {
                 seed: self.rough_seed.wrapping_add(i as u64),
             });
         }
-        let solver = Solver::from_name(&self.solver).ok_or_else(|| {
-            CliError::Usage(format!(
-                "unknown solver '{}' ({})",
-                self.solver,
-                Solver::names()
-            ))
-        })?;
+        let solver = solver_named(&self.solver).map_err(CliError::Usage)?;
         let structure = structure_named(&self.structure).map_err(CliError::Usage)?;
         Ok(BearingScenario {
             bearing: self.bearing.clone(),
@@ -198,25 +186,8 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     }
     // Fault lines the output rate cannot hold are aliased: say so before the run.
     // (Bad speeds and rates are reported by the run itself.)
-    let freqs = scenario
-        .geometry()
-        .and_then(|g| machdiag::bearing::FaultFrequencies::of(&g, scenario.speed_hz));
-    let nyquist = scenario.options.fs / 2.0;
-    if let Ok(freqs) = &freqs {
-        for f in &scenario.faults {
-            let (name, hz) = match f.site {
-                FaultSite::Inner => ("BPFI", freqs.bpfi_hz),
-                FaultSite::Outer => ("BPFO", freqs.bpfo_hz),
-                FaultSite::Ball => ("ball fault frequency", freqs.ball_fault_hz),
-            };
-            if 3.0 * hz > nyquist {
-                eprintln!(
-                    "warning: {name} {hz:.1} Hz: its 3rd harmonic is above the output's \
-                     Nyquist frequency {nyquist} Hz (--fs {}); the fault lines alias",
-                    scenario.options.fs
-                );
-            }
-        }
+    for w in scenario.aliasing_warnings() {
+        eprintln!("warning: {w} (--fs {})", scenario.options.fs);
     }
     let bar = if args.quiet {
         ProgressBar::hidden()

@@ -1,0 +1,233 @@
+//! `diagnose`: the fused decision of `machdiag diagnose` on an array.
+
+use std::path::PathBuf;
+
+use machdiag::featureplot::pipeline::checks::signal_warnings;
+use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
+use machdiag::figures::fused_figure;
+use machdiag::report::{figure_title, fused_json, no_signal_json};
+use pyo3::exceptions::{PyUserWarning, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::arrays::{signal, value_error};
+use crate::bearing;
+
+/// The result of `diagnose`: the verdict, each fault's margin and the evidence behind them.
+///
+/// `verdict` is one of `healthy`, `inner_race`, `outer_race`, `ball`, `multiple`, or
+/// `no_signal` for a constant record. `to_dict()` holds what `machdiag diagnose --json`
+/// prints (schema `machdiag.diagnosis/2`); `plot(path)` writes the command line's figure.
+#[pyclass(frozen, module = "machdiag")]
+pub struct Diagnosis {
+    json: String,
+    verdict: String,
+    margin: Option<f64>,
+    indicators: Vec<(String, f64)>,
+    warnings: Vec<String>,
+    samples: Vec<f64>,
+    fs: f64,
+    report: Option<DiagnosisReport>,
+    title: String,
+}
+
+#[pymethods]
+impl Diagnosis {
+    /// The verdict (str).
+    #[getter]
+    fn verdict(&self) -> &str {
+        &self.verdict
+    }
+
+    /// The verdict's margin: its fault's score over its threshold (≥ 1 detects); for
+    /// `healthy`, the largest margin, below 1. None for `no_signal`.
+    #[getter]
+    fn margin(&self) -> Option<f64> {
+        self.margin
+    }
+
+    /// Each fault's margin (dict: `inner_race`, `outer_race`, `ball` → float; ≥ 1 detects),
+    /// its best method's score over that method's threshold.
+    #[getter]
+    fn indicators<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in &self.indicators {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The faults reported (list of str; two or more for `multiple`).
+    #[getter]
+    fn faults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.to_dict(py)?.get_item("faults")
+    }
+
+    /// The evidence behind the verdict: each fault's decision (margin, method,
+    /// `detected_by`, `own_margin` after the lines other faults explain are removed,
+    /// `reported`) — `to_dict()["decision"]`. Every method's lines are in
+    /// `to_dict()["methods"]`.
+    #[getter]
+    fn evidence<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = self.to_dict(py)?;
+        match d.get_item("decision") {
+            Ok(v) => Ok(v),
+            Err(_) => Ok(PyList::empty(py).into_any()),
+        }
+    }
+
+    /// Warnings about the record (clipping, few distinct levels), also issued as
+    /// `UserWarning`s.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+
+    /// The whole result as the command line's `--json` prints it (a new dict each call).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.call_method1("loads", (&self.json,))
+    }
+
+    /// The same as a JSON string.
+    fn to_json(&self) -> &str {
+        &self.json
+    }
+
+    /// Writes the figure of `machdiag diagnose --plot` (SVG): the squared envelope spectrum
+    /// of the verdict's band with the fault lines marked, the kurtogram, the feature plot,
+    /// every method's margins with the threshold, and the signal. `unit` labels the signal
+    /// axis (e.g. "g", "m/s²").
+    #[pyo3(signature = (path, unit = None))]
+    fn plot(&self, py: Python<'_>, path: PathBuf, unit: Option<String>) -> PyResult<()> {
+        let Some(report) = &self.report else {
+            return Err(PyValueError::new_err(
+                "no figure for a constant record (verdict no_signal)",
+            ));
+        };
+        if !path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+        {
+            return Err(value_error(format!(
+                "{}: the figure is SVG; give a file name ending in .svg",
+                path.display()
+            )));
+        }
+        let unit = unit.unwrap_or_else(|| "input units".into());
+        py.detach(|| {
+            fused_figure(&path, &self.title, &self.samples, self.fs, report, &unit)
+        })
+        .map_err(value_error)
+    }
+
+    fn __repr__(&self) -> String {
+        match self.margin {
+            Some(m) => format!("<Diagnosis {} (margin {m:.2})>", self.verdict),
+            None => format!("<Diagnosis {}>", self.verdict),
+        }
+    }
+}
+
+/// Diagnoses a bearing from the vibration record `x` sampled at `fs` Hz: the fused decision
+/// of `machdiag diagnose` (cepstrum prewhitening, squared envelope spectra of the whole band
+/// and of the kurtogram tree's bands scored in calibrated bits per fault, the dissertation's
+/// feature plot, one decision; docs/CLI.md explains the rule).
+///
+/// The speed: `rpm` or `shaft_hz` (with `speed_uncertainty`, default 0.02), or
+/// `rpm_range=(min, max)` when only a range is known. `bearing` is required: a catalog
+/// name (`machdiag.catalog()`) or a `Bearing`. `source` names the record in the result.
+#[pyfunction]
+#[pyo3(signature = (x, fs, *, bearing = None, rpm = None, shaft_hz = None, rpm_range = None, speed_uncertainty = 0.02, source = None))]
+pub fn diagnose(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    fs: f64,
+    bearing: Option<&Bound<'_, PyAny>>,
+    rpm: Option<f64>,
+    shaft_hz: Option<f64>,
+    rpm_range: Option<(f64, f64)>,
+    speed_uncertainty: f64,
+    source: Option<String>,
+) -> PyResult<Diagnosis> {
+    let b = bearing::resolve(bearing)?;
+    let speed = match (shaft_hz, rpm, rpm_range) {
+        (Some(h), None, None) => ShaftSpeed::Nominal { hz: h, uncertainty: speed_uncertainty },
+        (None, Some(r), None) => ShaftSpeed::Nominal { hz: r / 60.0, uncertainty: speed_uncertainty },
+        (None, None, Some((lo, hi))) => {
+            if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+                return Err(value_error(format!(
+                    "rpm_range must be (MIN, MAX) with 0 < MIN < MAX, got ({lo}, {hi})"
+                )));
+            }
+            ShaftSpeed::Range { low_hz: lo / 60.0, high_hz: hi / 60.0 }
+        }
+        (None, None, None) => {
+            return Err(value_error(
+                "give the shaft speed with shaft_hz= or rpm= (or rpm_range=(MIN, MAX))",
+            ))
+        }
+        _ => return Err(value_error("give one of shaft_hz=, rpm= and rpm_range=, not several")),
+    };
+    if let ShaftSpeed::Nominal { hz, .. } = speed {
+        if !(hz > 0.0 && hz.is_finite()) {
+            return Err(value_error(format!(
+                "the shaft speed must be positive, got {} rpm",
+                hz * 60.0
+            )));
+        }
+    }
+    if !(0.0..0.5).contains(&speed_uncertainty) {
+        return Err(value_error(format!(
+            "speed_uncertainty must be in [0, 0.5), got {speed_uncertainty}"
+        )));
+    }
+    let x = signal(x, "x")?;
+    let samples = x.as_slice();
+    let source = source.unwrap_or_else(|| "array".into());
+    if !(fs > 0.0 && fs.is_finite()) {
+        return Err(value_error(format!(
+            "sampling rate must be positive and finite, got {fs} Hz"
+        )));
+    }
+    if let Some(dead) = BearingDiagnosis::no_signal(samples) {
+        let json = no_signal_json(&source, samples.len(), fs, dead.mean).to_string();
+        return Ok(Diagnosis {
+            json,
+            verdict: "no_signal".into(),
+            margin: None,
+            indicators: Vec::new(),
+            warnings: Vec::new(),
+            samples: Vec::new(),
+            fs,
+            report: None,
+            title: source,
+        });
+    }
+    let mut pipeline = BearingDiagnosis::new(b.kinematics, speed);
+    pipeline.kurtogram = true;
+    let (report, warnings) = py
+        .detach(|| {
+            let warnings: Vec<String> = signal_warnings(samples).iter().map(|w| w.to_string()).collect();
+            pipeline.run(samples, fs).map(|r| (r, warnings))
+        })
+        .map_err(value_error)?;
+    for w in &warnings {
+        let message = std::ffi::CString::new(w.as_str()).unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+    }
+    let mut json = fused_json(&source, samples.len(), fs, &pipeline, &report);
+    json["warnings"] = warnings.iter().cloned().collect();
+    let title = figure_title(&source, &pipeline, fs);
+    let d = &report.decision;
+    Ok(Diagnosis {
+        json: json.to_string(),
+        verdict: d.verdict.name().to_string(),
+        margin: Some(d.margin),
+        indicators: d.faults.iter().map(|f| (f.kind.name().to_string(), f.margin)).collect(),
+        warnings,
+        samples: samples.to_vec(),
+        fs,
+        report: Some(report),
+        title,
+    })
+}
