@@ -6,8 +6,14 @@ use pyo3::prelude::*;
 
 /// A signal as the Rust code reads it: the caller's float64 buffer, or a converted copy.
 pub enum Signal<'py> {
-    /// A C-contiguous float64 array, read in place.
-    Borrowed(PyReadonlyArray1<'py, f64>),
+    /// A C-contiguous float64 array, read in place; `converted` when NumPy made it from
+    /// the caller's object (a list, say), which is then a copy.
+    Borrowed {
+        /// The array.
+        array: PyReadonlyArray1<'py, f64>,
+        /// Whether NumPy converted the argument to make it.
+        converted: bool,
+    },
     /// Anything else, converted to float64 once.
     Owned(Vec<f64>),
 }
@@ -17,15 +23,15 @@ impl Signal<'_> {
     pub fn as_slice(&self) -> &[f64] {
         match self {
             // A contiguous array (checked when it was borrowed).
-            Signal::Borrowed(a) => a.as_slice().unwrap_or(&[]),
+            Signal::Borrowed { array, .. } => array.as_slice().unwrap_or(&[]),
             Signal::Owned(v) => v,
         }
     }
 
     fn layout(&self) -> &'static str {
         match self {
-            Signal::Borrowed(_) => "borrowed",
-            Signal::Owned(_) => "copied",
+            Signal::Borrowed { converted: false, .. } => "borrowed",
+            Signal::Borrowed { converted: true, .. } | Signal::Owned(_) => "copied",
         }
     }
 }
@@ -37,7 +43,8 @@ impl Signal<'_> {
 /// `TypeError`; more than one dimension raises `ValueError`.
 pub fn signal<'py>(x: &Bound<'py, PyAny>, name: &str) -> PyResult<Signal<'py>> {
     let py = x.py();
-    let array: Bound<'py, PyAny> = if x.cast::<PyUntypedArray>().is_ok() {
+    let converted = x.cast::<PyUntypedArray>().is_err();
+    let array: Bound<'py, PyAny> = if !converted {
         x.clone()
     } else {
         let np = py.import("numpy")?;
@@ -48,12 +55,6 @@ pub fn signal<'py>(x: &Bound<'py, PyAny>, name: &str) -> PyResult<Signal<'py>> {
     let untyped = array.cast::<PyUntypedArray>().map_err(|_| {
         PyTypeError::new_err(format!("{name} must be a one-dimensional array of numbers"))
     })?;
-    if untyped.ndim() != 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name} must be one-dimensional, got shape {:?} (pass one channel, e.g. x[:, 0])",
-            untyped.shape()
-        )));
-    }
     let dtype = untyped.dtype();
     let kind = dtype.kind();
     if !matches!(kind, b'f' | b'i' | b'u' | b'b') {
@@ -65,10 +66,19 @@ pub fn signal<'py>(x: &Bound<'py, PyAny>, name: &str) -> PyResult<Signal<'py>> {
             "{name} must hold real numbers (float64 or float32), got {what}"
         )));
     }
+    if untyped.ndim() != 1 {
+        return Err(PyValueError::new_err(format!(
+            "{name} must be one-dimensional, got shape {:?} (pass one channel, e.g. x[:, 0])",
+            untyped.shape()
+        )));
+    }
     if let Ok(a) = array.cast::<numpy::PyArray1<f64>>() {
         let ro = a.readonly();
         if ro.as_slice().is_ok() {
-            return Ok(Signal::Borrowed(ro));
+            return Ok(Signal::Borrowed {
+                array: ro,
+                converted,
+            });
         }
         return Ok(Signal::Owned(ro.as_array().iter().copied().collect()));
     }

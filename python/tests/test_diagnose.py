@@ -1,0 +1,181 @@
+"""diagnose(): verdicts on independent synthetic signals and real records, equality with the
+command line's --json and with the NumPy/SciPy peer, the result object, errors."""
+import importlib.util
+import json
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import machdiag
+from conftest import REPO, cli_binary, cwru_record, impacts
+
+FS = 12_000.0
+RPM = 1797.0
+FR = RPM / 60.0
+F = machdiag.fault_frequencies("skf-6205", FR)
+
+
+def synthetic(kind, speed_factor=1.0, seed=1):
+    """Textbook fault signals (conftest.impacts) at `speed_factor` x the nominal speed."""
+    s = speed_factor
+    if kind == "inner_race":
+        return impacts(F["bpfi"] * s, fs=FS, shaft_hz=FR * s, noise=0.5, seed=seed)
+    if kind == "outer_race":
+        return impacts(F["bpfo"] * s, fs=FS, noise=0.5, seed=seed)
+    if kind == "ball":
+        # a faulty ball strikes hardest while the cage carries it through the load zone
+        return impacts(F["ball_fault"] * s, fs=FS, shaft_hz=F["ftf"] * s, noise=0.5, seed=seed)
+    return impacts(0, fs=FS, seed=seed)
+
+
+@pytest.mark.parametrize("kind", ["inner_race", "outer_race", "ball", "healthy"])
+def test_synthetic_faults(kind):
+    d = machdiag.diagnose(synthetic(kind), FS, rpm=RPM, bearing="skf-6205")
+    assert d.verdict == kind
+    if kind == "healthy":
+        assert d.margin < 1
+    else:
+        assert d.margin >= 1
+        assert d.faults == [kind]
+        assert d.indicators[kind] == d.margin
+
+
+@pytest.mark.parametrize("kind, factor", [("inner_race", 1.02), ("outer_race", 0.98)])
+def test_speed_off_by_two_percent(kind, factor):
+    d = machdiag.diagnose(synthetic(kind, factor), FS, rpm=RPM, bearing="skf-6205")
+    assert d.verdict == kind
+    got = d.to_dict()["speed"]["from_fault_lines_hz"]
+    assert got == pytest.approx(FR * factor, rel=0.004)
+
+
+def test_rpm_range_and_shaft_hz():
+    x = synthetic("outer_race")
+    a = machdiag.diagnose(x, FS, shaft_hz=FR, bearing="skf-6205")
+    b = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205")
+    assert a.to_dict() == b.to_dict()
+    c = machdiag.diagnose(x, FS, rpm_range=(1700.0, 1850.0), bearing="skf-6205")
+    assert c.verdict == "outer_race"
+
+
+def test_result_object():
+    x = synthetic("inner_race")
+    d = machdiag.diagnose(x, FS, rpm=RPM, bearing=machdiag.Bearing(9, 7.94004, 39.03998), source="rec.f32")
+    doc = d.to_dict()
+    assert doc["schema"] == "machdiag.diagnosis/2"
+    assert doc["verdict"] == d.verdict and doc["margin"] == d.margin
+    assert doc["source"] == "rec.f32" and doc["samples"] == len(x) and doc["sampling_hz"] == FS
+    assert doc["faults"] == d.faults
+    assert d.evidence == doc["decision"]
+    assert {f["kind"]: f["margin"] for f in doc["decision"]} == d.indicators
+    assert json.loads(d.to_json()) == doc
+    assert doc["warnings"] == d.warnings == []
+    assert repr(d).startswith("<Diagnosis ")
+    methods = {m["method"] for m in doc["methods"]}
+    assert {"envelope_whitened", "envelope_bands"} <= methods
+
+
+def test_plot(tmp_path):
+    d = machdiag.diagnose(synthetic("outer_race"), FS, rpm=RPM, bearing="skf-6205", source="x.f32")
+    out = tmp_path / "fig.svg"
+    d.plot(str(out), unit="g")
+    text = out.read_text()
+    assert text.startswith("<svg") and "x.f32" in text and "outer" in text
+    with pytest.raises(ValueError, match="ending in .svg"):
+        d.plot(str(tmp_path / "fig.png"))
+
+
+def test_equals_command_line_json(tmp_path):
+    cli = cli_binary()
+    if cli is None:
+        pytest.skip("no machdiag command line built (set MACHDIAG_CLI)")
+    x = synthetic("ball").astype("<f4")
+    path = tmp_path / "ball.f32"
+    x.tofile(path)
+    out = subprocess.run([cli, "diagnose", str(path), "--format", "f32", "--fs", str(FS),
+                          "--rpm", str(RPM), "--bearing", "skf-6205", "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", source=str(path))
+    assert d.to_dict() == json.loads(out)
+
+
+def test_envelope_margins_equal_numpy_peer():
+    sys.path.insert(0, str(REPO / "benches" / "peers"))
+    spec = importlib.util.spec_from_file_location("diagnose_peer", REPO / "benches" / "peers" / "diagnose_peer.py")
+    peer = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(peer)
+    for kind in ("inner_race", "outer_race", "ball", "healthy"):
+        x = synthetic(kind, seed=7)
+        d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205").to_dict()
+        verdict, margins = peer.diagnose(x, FS, FR, peer.SKF6205)
+        ours = {}
+        for m in d["methods"]:
+            if m["method"].startswith("envelope"):
+                for f in m["faults"]:
+                    ours[f["kind"]] = max(ours.get(f["kind"], -np.inf), f["margin"])
+        for name, key in (("inner_race", "inner"), ("outer_race", "outer"), ("ball", "ball")):
+            # the peer's documented agreement on the CWRU records: 0.0097
+            assert ours[name] == pytest.approx(margins[key]["margin"], abs=0.01), (kind, name)
+
+
+@pytest.mark.parametrize("record, fs, rpm, want", [
+    ("cwru_de12k_ir007_0hp_105", 12_000.0, 1797.0, "inner_race"),
+    ("cwru_de12k_ir021_1hp_210_fe", 12_000.0, 1772.0, "inner_race"),
+    ("cwru_de12k_or007at6_1hp_131", 12_000.0, 1772.0, "outer_race"),
+    ("cwru_de12k_b014_1hp_186", 12_000.0, 1772.0, "ball"),
+    ("cwru_normal48k_0hp_097", 48_000.0, 1796.0, "healthy"),
+])
+def test_real_records(record, fs, rpm, want):
+    # CWRU: the faulty bearing is the drive-end SKF 6205 in every test (both channels).
+    x = cwru_record(record)
+    assert machdiag.diagnose(x, fs, rpm=rpm, bearing="skf-6205").verdict == want
+
+
+def test_no_signal():
+    d = machdiag.diagnose(np.full(5000, 0.25), FS, rpm=RPM, bearing="skf-6205")
+    assert d.verdict == "no_signal" and d.margin is None and d.indicators == {}
+    assert "constant" in d.to_dict()["reason"]
+    with pytest.raises(ValueError, match="no_signal"):
+        d.plot("x.svg")
+
+
+def test_clipping_warns():
+    x = np.clip(synthetic("outer_race"), -1.0, 1.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205")
+    assert any("clip" in str(w.message) for w in caught)
+    assert any("clip" in w for w in d.warnings)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(rpm=RPM), ValueError, r"which bearing\? give bearing=NAME \(mb-er16k, skf-6205, skf-6203\)"),
+    (dict(bearing="skf-6205"), ValueError, "give the shaft speed"),
+    (dict(bearing="skf-6205", rpm=RPM, shaft_hz=FR), ValueError, "not several"),
+    (dict(bearing="skf-6205", rpm=-1797.0), ValueError, "the shaft speed must be positive, got -1797 rpm"),
+    (dict(bearing="skf-6205", rpm=RPM, speed_uncertainty=0.7), ValueError, r"speed_uncertainty must be in \[0, 0.5\), got 0.7"),
+    (dict(bearing="skf-6205", rpm_range=(1800.0, 1700.0)), ValueError, "0 < MIN < MAX"),
+    (dict(bearing="6209", rpm=RPM), ValueError, "unknown bearing '6209'"),
+    (dict(bearing=9, rpm=RPM), TypeError, "catalog name"),
+])
+def test_bad_arguments(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        machdiag.diagnose(synthetic("healthy"), FS, **kwargs)
+
+
+def test_bad_signals():
+    ok = dict(rpm=RPM, bearing="skf-6205")
+    with pytest.raises(ValueError, match="sampling rate must be positive and finite, got -12000 Hz"):
+        machdiag.diagnose(synthetic("healthy"), -12_000.0, **ok)
+    x = synthetic("healthy")
+    x[100] = np.nan
+    with pytest.raises(ValueError, match="sample 100"):
+        machdiag.diagnose(x, FS, **ok)
+    with pytest.raises(ValueError, match="one-dimensional"):
+        machdiag.diagnose(np.zeros((100, 2)), FS, **ok)
+    with pytest.raises(TypeError, match="complex"):
+        machdiag.diagnose(np.ones(100, complex), FS, **ok)
+    with pytest.raises(ValueError, match="short|samples"):
+        machdiag.diagnose(np.random.default_rng(0).standard_normal(10), FS, **ok)
