@@ -5,10 +5,10 @@
 //!
 //! `cargo run --release --example fig52_startup [-- --out DIR --quick]`
 
-use machdiag::core::integrate::{Dopri5, Dopri5Options, OutputRecorder, SampleGrid, SystemOde};
-use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
+use machdiag::core::System;
 use machdiag::motor::InductionMotor;
+use machdiag::motor_study::startup;
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};
 use serde_json::json;
 
@@ -20,23 +20,11 @@ fn main() {
     let motor = InductionMotor::table_8();
     let p = motor.default_params();
     let fs = 10_000.0;
-    let n = (duration * fs) as usize + 1;
-    let grid = SampleGrid::uniform(0.0, fs, n).unwrap();
-    let mut rec = OutputRecorder::new(&motor, &p, n).unwrap();
-    let mut ode = SystemOde::new(&motor, &p).unwrap();
-    let mut x = motor.initial_state();
-    let options = Dopri5Options::default()
-        .with_rtol(1e-8)
-        .unwrap()
-        .with_atol(1e-10)
-        .unwrap();
     let start = std::time::Instant::now();
-    let out = Dopri5::new(options)
-        .integrate(&mut ode, 0.0, &mut x, duration, &grid, &mut rec)
-        .unwrap();
+    let run = startup(duration, fs, &[]).unwrap();
     let wall = start.elapsed().as_secs_f64();
-    let t: Vec<f64> = rec.times().to_vec();
-    let col = |j: usize| -> Vec<f64> { (0..t.len()).map(|i| rec.output(i)[j]).collect() };
+    let t: Vec<f64> = run.times.clone();
+    let col = |j: usize| -> Vec<f64> { run.outputs[j].clone() };
     let (i1, speed, torque) = (col(0), col(3), col(5));
     // The final speed: the mean over the last 0.1 s (the slip ripple is tiny at no load).
     let tail = (0.1 * fs) as usize;
@@ -134,7 +122,7 @@ fn main() {
             "steady_slip": steady.slip,
             "torque_max_nm": torque.iter().fold(f64::NEG_INFINITY, |a, v| a.max(*v)),
             "torque_min_nm": torque.iter().fold(f64::INFINITY, |a, v| a.min(*v)),
-            "accepted_steps": out.stats.accepted_steps,
+            "accepted_steps": run.stats.accepted_steps,
             "wall_time_s": wall,
         }),
     );

@@ -24,6 +24,7 @@ pub use rebearing as bearing;
 pub mod example_support;
 pub mod figures;
 pub mod input;
+pub mod motor_study;
 pub mod plot;
 pub mod report;
 pub mod simulation;

@@ -33,6 +33,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<diagnose::Diagnosis>()?;
     m.add_function(wrap_pyfunction!(diagnose::diagnose, m)?)?;
     m.add_function(wrap_pyfunction!(models::simulate_bearing, m)?)?;
+    m.add_function(wrap_pyfunction!(models::motor_startup, m)?)?;
+    m.add_function(wrap_pyfunction!(models::motor_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(models::observability, m)?)?;
     m.add_function(wrap_pyfunction!(arrays::input_layout, m)?)?;
     Ok(())
 }

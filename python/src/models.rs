@@ -1,6 +1,8 @@
-//! Models to arrays: the bearing simulation.
+//! Models to arrays: the bearing simulation, the motor start-up, observability.
 
 use machdiag::bearing::SimulationOptions;
+use machdiag::core::System;
+use machdiag::motor_study::{startup, ObservabilityStudy};
 use machdiag::simulation::{
     fault_site_named, solver_named, structure_named, BearingScenario, FaultSpec, RoughnessSpec,
     DEFAULT_SENSOR_NOISE_M_S2,
@@ -126,4 +128,82 @@ pub fn simulate_bearing<'py>(
         py.import("json")?.call_method1("loads", (meta.to_string(),))?,
     )?;
     Ok(out)
+}
+
+/// The dissertation's Table 8 induction motor (bond-graph model, 3 × 3 stator circuits,
+/// one circuit per rotor bar) started from rest on its 60 Hz supply, sampled at `fs` Hz
+/// for `duration_s` seconds (DOPRI5, rtol 1e-8, atol 1e-10). `params` changes parameters
+/// from Table 8's by name (`{"R_s1": 1.2}` for a stator asymmetry, `{"R_r3": 10 * R_r}` for
+/// a broken bar, `{"T_L": 2.0}` for a load torque in N·m; `motor_parameters()` lists them).
+///
+/// Returns a dict of arrays: `t` (s), `i1`, `i2`, `i3` (phase currents, A), `omega`
+/// (rad/s), `theta` (rad), `torque` (N·m), and `params` (dict of every parameter used).
+#[pyfunction]
+#[pyo3(signature = (duration_s = 1.5, fs = 10000.0, params = None))]
+pub fn motor_startup<'py>(
+    py: Python<'py>,
+    duration_s: f64,
+    fs: f64,
+    params: Option<std::collections::BTreeMap<String, f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let overrides: Vec<(String, f64)> = params.unwrap_or_default().into_iter().collect();
+    let run = py
+        .detach(|| startup(duration_s, fs, &overrides))
+        .map_err(value_error)?;
+    let out = PyDict::new(py);
+    out.set_item("t", PyArray1::from_slice(py, &run.times))?;
+    for (name, col) in run.names.iter().zip(run.outputs) {
+        out.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    let p = PyDict::new(py);
+    for (name, v) in run.param_names.iter().zip(&run.params) {
+        p.set_item(name, v)?;
+    }
+    out.set_item("params", p)?;
+    Ok(out)
+}
+
+/// The Table 8 motor's parameters and their values (dict, SI units), in the model's order.
+#[pyfunction]
+pub fn motor_parameters<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let motor = machdiag::motor::InductionMotor::table_8();
+    let d = PyDict::new(py);
+    for (name, v) in motor.param_names().iter().zip(motor.default_params()) {
+        d.set_item(name, v)?;
+    }
+    Ok(d)
+}
+
+/// Observability and identifiability of the Table 8 motor along its start-up (what
+/// `machdiag observability --json` prints): with `sensors` measured (of `i1`, `i2`, `i3`,
+/// `omega`, `theta`, `torque`), the parameters `params` identified with the states (of the
+/// lumped rotor's R_s1..3, R_m1..3, N_s1..3, R_r, R_br, T_L), the states `exclude` left
+/// out, analysed every `step_s` over `duration_s`.
+///
+/// Returns a dict: `unknowns`, `times_s`, `rank` and `index` at every time, `final`
+/// (singular values, ranking), `add_sensor` (each further sensor's effect), and the settings.
+#[pyfunction]
+#[pyo3(signature = (sensors = None, params = None, *, exclude = None, duration_s = 1.2, step_s = 0.01, tolerance = 1e-9, scaled = true))]
+pub fn observability<'py>(
+    py: Python<'py>,
+    sensors: Option<Vec<String>>,
+    params: Option<Vec<String>>,
+    exclude: Option<Vec<String>>,
+    duration_s: f64,
+    step_s: f64,
+    tolerance: f64,
+    scaled: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let study = ObservabilityStudy {
+        sensors: sensors.unwrap_or_else(|| ObservabilityStudy::default().sensors),
+        params: params.unwrap_or_default(),
+        exclude: exclude.unwrap_or_default(),
+        duration_s,
+        step_s,
+        tolerance,
+        scaled,
+    };
+    let report = py.detach(|| study.run()).map_err(value_error)?;
+    py.import("json")?
+        .call_method1("loads", (report.to_json().to_string(),))
 }

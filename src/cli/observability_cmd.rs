@@ -1,13 +1,7 @@
 //! `machdiag observability`: observability and identifiability of the Table 8 motor.
 
 use clap::Args;
-use machdiag::core::System;
-use machdiag::motor::{InductionMotor, LumpedRotor};
-use machdiag::observability::{
-    analyse_trajectory, rank_additional_sensors, AnalysisSettings, Differentiation,
-    ObservabilityError, ObservabilityProblem, Scaling, Trajectory,
-};
-use serde_json::json;
+use machdiag::motor_study::{ObservabilityStudy, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S};
 
 use super::say;
 use super::CliError;
@@ -43,169 +37,78 @@ pub struct ObservabilityArgs {
 }
 
 /// The indices of a comma-separated list of names; an unknown or repeated name is an error.
-fn lookup(list: &str, names: &[String], what: &str) -> Result<Vec<usize>, CliError> {
-    let mut out: Vec<usize> = Vec::new();
-    for s in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let i = names.iter().position(|n| n == s).ok_or_else(|| {
-            CliError::Usage(format!("unknown {what} '{s}' ({})", names.join(", ")))
-        })?;
-        if out.contains(&i) {
-            return Err(CliError::Usage(format!("{what} '{s}' is listed twice")));
+/// A study error in the command line's words (its flags instead of the field names).
+fn flag_words(e: StudyError) -> String {
+    match e {
+        StudyError::Step { step_s, duration_s } => {
+            format!("need 0 < --step-s ≤ --duration-s, got {step_s} and {duration_s}")
         }
-        out.push(i);
+        StudyError::Duration { duration_s } => format!(
+            "--duration-s {duration_s} s: at most {MAX_DURATION_S} s (the start-up is over within 1 s)"
+        ),
+        StudyError::TooManyTimes {
+            duration_s,
+            step_s,
+            times,
+        } => format!(
+            "--duration-s {duration_s} / --step-s {step_s} asks for {times:.3e} analysis times; at most {MAX_ANALYSIS_TIMES:.0e} (a longer --step-s)"
+        ),
+        StudyError::NoSensor => "--sensors: give at least one sensor".into(),
+        other => other.to_string(),
     }
-    Ok(out)
 }
 
-/// The most analysis times one run takes (--duration-s / --step-s): each needs the
-/// observability matrix's complex-step derivatives and an SVD, about a millisecond
-/// (10⁴ times: 12 s on one core).
-const MAX_ANALYSIS_TIMES: f64 = 20_000.0;
-
-/// The longest start-up simulated (s): the Table 8 motor reaches its steady state within
-/// 1 s; 1000 s take about 20 s to simulate.
-const MAX_DURATION_S: f64 = 1_000.0;
-
-fn obs(e: ObservabilityError) -> CliError {
-    CliError::Usage(e.to_string())
+fn list(s: &str) -> Vec<String> {
+    s.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect()
 }
 
 pub fn run(args: ObservabilityArgs) -> Result<(), CliError> {
-    let motor = InductionMotor::table_8();
-    let model = LumpedRotor::new(&motor);
-    let outputs = lookup(&args.sensors, &model.output_names(), "sensor")?;
-    let params = lookup(&args.params, &model.param_names(), "parameter")?;
-    let excluded = lookup(&args.exclude, &model.state_names(), "state")?;
-    if !(args.duration_s > 0.0 && args.step_s > 0.0 && args.step_s <= args.duration_s) {
-        return Err(CliError::Usage(format!(
-            "need 0 < --step-s ≤ --duration-s, got {} and {}",
-            args.step_s, args.duration_s
-        )));
-    }
-    if args.duration_s > MAX_DURATION_S {
-        return Err(CliError::Usage(format!(
-            "--duration-s {} s: at most {MAX_DURATION_S} s (the start-up is over within 1 s)",
-            args.duration_s
-        )));
-    }
-    let times = args.duration_s / args.step_s;
-    if times.is_nan() || times > MAX_ANALYSIS_TIMES {
-        return Err(CliError::Usage(format!(
-            "--duration-s {} / --step-s {} asks for {times:.3e} analysis times; at most {MAX_ANALYSIS_TIMES:.0e} (a longer --step-s)",
-            args.duration_s, args.step_s
-        )));
-    }
-    if outputs.is_empty() {
-        return Err(CliError::Usage(
-            "--sensors: give at least one sensor".into(),
-        ));
-    }
-    if excluded.len() == model.state_names().len() && params.is_empty() {
-        return Err(CliError::Usage(
-            "nothing to analyse: every state is excluded and no parameter is identified".into(),
-        ));
-    }
-    let p = model.default_params();
-    let trajectory = Trajectory::simulate(
-        &model,
-        &p,
-        &model.initial_state(),
-        args.duration_s,
-        args.step_s,
-    )
-    .map_err(obs)?;
-    let problem = ObservabilityProblem::new(&model, &outputs, &params).without_states(&excluded);
-    let ss = motor
-        .steady_state(&motor.default_params(), 0.0)
-        .map_err(|e| CliError::Usage(e.to_string()))?;
-    let state_mag = [
-        ss.stator_flux.norm(),
-        ss.stator_flux.norm(),
-        ss.rotor_flux.norm(),
-        ss.rotor_flux.norm(),
-        motor.params().inertia_kg_m2 * ss.speed_rad_s,
-        std::f64::consts::PI,
-    ];
-    let names = model.param_names();
-    let magnitudes: Vec<f64> = problem
-        .unknowns(&model)
-        .iter()
-        .map(|&(is_p, i)| {
-            if !is_p {
-                state_mag[i]
-            } else if names[i] == "T_L" {
-                1.0
-            } else {
-                p[i].abs().max(1e-12)
-            }
-        })
-        .collect();
-    let settings = AnalysisSettings {
-        method: Differentiation::ComplexStep,
+    let study = ObservabilityStudy {
+        sensors: list(&args.sensors),
+        params: list(&args.params),
+        exclude: list(&args.exclude),
+        duration_s: args.duration_s,
+        step_s: args.step_s,
         tolerance: args.tolerance,
-        scaling: if args.no_scaling {
-            Scaling::default()
-        } else {
-            Scaling {
-                characteristic_frequency: Some(std::f64::consts::TAU * 60.0),
-                column_magnitudes: Some(magnitudes),
-            }
-        },
+        scaled: !args.no_scaling,
     };
-    let start = std::time::Instant::now();
-    let a = analyse_trajectory(&model, &p, &trajectory, &problem, &settings).map_err(obs)?;
-    let elapsed = start.elapsed().as_secs_f64();
-    let last = a.analyses.last().expect("at least one time");
-    let ranking: Vec<String> = last
-        .ranking
-        .iter()
-        .map(|&i| a.unknowns[i].clone())
-        .collect();
-    let candidates =
-        rank_additional_sensors(&model, &p, &trajectory, &problem, &settings).map_err(obs)?;
+    let r = study.run().map_err(|e| CliError::Usage(flag_words(e)))?;
     if args.json {
-        let v = json!({
-            "schema": "machdiag.observability/1",
-            "model": "Table 8 induction motor (lumped rotor resistance)",
-            "sensors": outputs.iter().map(|&o| model.output_names()[o].clone()).collect::<Vec<_>>(),
-            "unknowns": a.unknowns,
-            "tolerance": args.tolerance,
-            "scaled": !args.no_scaling,
-            "times_s": a.times_s,
-            "rank": a.rank,
-            "index": a.index,
-            "final": { "singular_values": last.singular_values, "ranking": ranking },
-            "add_sensor": candidates.iter().map(|(n, full, idx)| json!({
-                "sensor": n, "times_full_rank": full, "median_index": idx })).collect::<Vec<_>>(),
-            "elapsed_s": elapsed,
-        });
-        say!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&r.to_json()).unwrap_or_default()
+        );
         return Ok(());
     }
-    let full = a.unknowns.len();
-    let observable = a.rank.iter().filter(|&&r| r == full).count();
-    say!("unknowns: {}", a.unknowns.join(", "));
+    say!("unknowns: {}", r.unknowns.join(", "));
     say!(
-        "full rank ({full}) at {observable} of {} times over {} s; analysis {elapsed:.3} s",
-        a.times_s.len(),
-        args.duration_s
+        "full rank ({}) at {} of {} times over {} s; analysis {:.3} s",
+        r.unknowns.len(),
+        r.times_full_rank(),
+        r.times_s.len(),
+        r.duration_s,
+        r.elapsed_s
     );
     say!("{:>8} {:>6} {:>14}", "t (s)", "rank", "index");
-    let stride = (a.times_s.len() / 8).max(1);
-    for i in (0..a.times_s.len()).step_by(stride) {
+    let stride = (r.times_s.len() / 8).max(1);
+    for i in (0..r.times_s.len()).step_by(stride) {
         say!(
             "{:>8.3} {:>6} {:>14.4e}",
-            a.times_s[i],
-            a.rank[i],
-            a.index[i]
+            r.times_s[i],
+            r.rank[i],
+            r.index[i]
         );
     }
     say!(
         "most to least observable at t = {:.2} s: {}",
-        a.times_s[a.times_s.len() - 1],
-        ranking.join(" > ")
+        r.times_s.last().copied().unwrap_or(0.0),
+        r.ranking.join(" > ")
     );
-    if let Some((best, n, idx)) = candidates.first() {
+    if let Some((best, n, idx)) = r.add_sensor.first() {
         say!("best sensor to add: {best} (full rank at {n} times, median index {idx:.3e})");
     }
     Ok(())

@@ -1,0 +1,57 @@
+"""The induction motor's start-up and observability from Python."""
+import numpy as np
+import pytest
+
+import machdiag
+
+
+def tail_mean(r, key, from_s=1.4):
+    return r[key][r["t"] >= from_s].mean()
+
+
+def test_startup_physics():
+    r = machdiag.motor_startup(1.5, 10_000.0)
+    assert len(r["t"]) == 15_001 and r["t"][-1] == pytest.approx(1.5)
+    # Kirchhoff's current law at the star point: the phase currents sum to zero
+    # (4e-14 A achieved against a 39 A peak).
+    assert np.abs(r["i1"] + r["i2"] + r["i3"]).max() < 1e-10 * np.abs(r["i1"]).max()
+    # The no-load speed: the dissertation measured 3501 rpm (fig. 52); the model gives
+    # 3493.3 (-0.22 %).
+    rpm = tail_mean(r, "omega") * 60 / (2 * np.pi)
+    assert rpm == pytest.approx(3501.0, rel=0.005)
+    # In steady state the air-gap torque balances the load and the viscous friction
+    # R_br * omega (the bond graph's mechanical resistance).
+    p = r["params"]
+    for load in (0.0, 1.0):
+        q = r if load == 0.0 else machdiag.motor_startup(1.5, 10_000.0, params={"T_L": load})
+        want = load + p["R_br"] * tail_mean(q, "omega")
+        assert tail_mean(q, "torque") == pytest.approx(want, rel=2e-3), load
+
+
+def test_parameters_and_errors():
+    p = machdiag.motor_parameters()
+    assert list(p)[:3] == ["R_s1", "R_s2", "R_s3"] and p["T_L"] == 0.0
+    r = machdiag.motor_startup(0.05, 5_000.0, params={"R_s1": 2.5})
+    assert r["params"]["R_s1"] == 2.5 and r["params"]["R_s2"] == p["R_s2"]
+    with pytest.raises(ValueError, match="unknown parameter 'R_x'"):
+        machdiag.motor_startup(0.05, params={"R_x": 1.0})
+    with pytest.raises(ValueError, match="duration"):
+        machdiag.motor_startup(2000.0)
+    with pytest.raises(ValueError, match="sampling rate"):
+        machdiag.motor_startup(0.1, 0.0)
+
+
+def test_observability_of_the_rotor_angle():
+    # The dissertation's fig. 54: without the rotor angle among the observations (its case
+    # 1) the observability matrix keeps rank 5 of 6 along the start-up; with it, full rank.
+    o = machdiag.observability(step_s=0.2)
+    assert o["schema"] == "machdiag.observability/1"
+    assert o["unknowns"] == ["phi_s_alpha", "phi_s_beta", "phi_r_alpha", "phi_r_beta", "p", "theta"]
+    assert set(o["rank"]) == {5}
+    assert o["add_sensor"][0]["sensor"] == "theta"
+    full = machdiag.observability(["i1", "i2", "i3", "theta"], step_s=0.2)
+    assert set(full["rank"]) == {6}
+    with pytest.raises(ValueError, match="unknown sensor 'flux'"):
+        machdiag.observability(["flux"])
+    with pytest.raises(ValueError, match="asks for 1.200e9 analysis times"):
+        machdiag.observability(step_s=1e-9)
