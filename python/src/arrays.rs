@@ -1,6 +1,8 @@
 //! Reading NumPy arrays: in place when the layout allows, converted once otherwise.
 
-use numpy::{PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -30,8 +32,13 @@ impl Signal<'_> {
 
     fn layout(&self) -> &'static str {
         match self {
-            Signal::Borrowed { converted: false, .. } => "borrowed",
-            Signal::Borrowed { converted: true, .. } | Signal::Owned(_) => "copied",
+            Signal::Borrowed {
+                converted: false, ..
+            } => "borrowed",
+            Signal::Borrowed {
+                converted: true, ..
+            }
+            | Signal::Owned(_) => "copied",
         }
     }
 }
@@ -49,7 +56,9 @@ pub fn signal<'py>(x: &Bound<'py, PyAny>, name: &str) -> PyResult<Signal<'py>> {
     } else {
         let np = py.import("numpy")?;
         np.call_method1("asarray", (x,)).map_err(|e| {
-            PyTypeError::new_err(format!("{name} must be a one-dimensional array of numbers: {e}"))
+            PyTypeError::new_err(format!(
+                "{name} must be a one-dimensional array of numbers: {e}"
+            ))
         })?
     };
     let untyped = array.cast::<PyUntypedArray>().map_err(|_| {
@@ -84,12 +93,16 @@ pub fn signal<'py>(x: &Bound<'py, PyAny>, name: &str) -> PyResult<Signal<'py>> {
     }
     if let Ok(a) = array.cast::<numpy::PyArray1<f32>>() {
         let ro = a.readonly();
-        return Ok(Signal::Owned(ro.as_array().iter().map(|&v| f64::from(v)).collect()));
+        return Ok(Signal::Owned(
+            ro.as_array().iter().map(|&v| f64::from(v)).collect(),
+        ));
     }
     // Integers, booleans, float16 or long double: numpy converts.
     let converted = array.call_method1("astype", ("float64",))?;
     let a = converted.cast::<numpy::PyArray1<f64>>()?;
-    Ok(Signal::Owned(a.readonly().as_array().iter().copied().collect()))
+    Ok(Signal::Owned(
+        a.readonly().as_array().iter().copied().collect(),
+    ))
 }
 
 /// How an array reaches the Rust code: `"borrowed"` (read in place, no copy) or

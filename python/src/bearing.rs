@@ -39,7 +39,10 @@ impl Bearing {
             contact_angle_deg,
         )
         .map_err(value_error)?;
-        Ok(Self { kinematics, name: None })
+        Ok(Self {
+            kinematics,
+            name: None,
+        })
     }
 
     /// A catalog bearing: `mb-er16k` (the dissertation's MB ER-16K), `skf-6205` (CWRU drive
@@ -99,14 +102,16 @@ fn mm(m: f64) -> f64 {
 }
 
 fn lookup(name: &str) -> PyResult<Bearing> {
-    let kinematics = BearingKinematics::by_name(name).ok_or_else(|| {
-        value_error(format!("unknown bearing '{name}' ({})", CATALOG.join(", ")))
-    })?;
+    let kinematics = BearingKinematics::by_name(name)
+        .ok_or_else(|| value_error(format!("unknown bearing '{name}' ({})", CATALOG.join(", "))))?;
     let canonical = CATALOG
         .iter()
         .find(|c| BearingKinematics::by_name(c) == Some(kinematics))
         .map_or(name.to_string(), |c| c.to_string());
-    Ok(Bearing { kinematics, name: Some(canonical) })
+    Ok(Bearing {
+        kinematics,
+        name: Some(canonical),
+    })
 }
 
 /// A `bearing=` argument: a catalog name or a `Bearing`; `None` is an error listing the
@@ -147,7 +152,10 @@ pub fn fault_frequencies<'py>(
     shaft_hz: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let b = resolve(Some(bearing))?;
-    let f = b.kinematics.fault_frequencies(shaft_hz).map_err(value_error)?;
+    let f = b
+        .kinematics
+        .fault_frequencies(shaft_hz)
+        .map_err(value_error)?;
     let d = PyDict::new(py);
     d.set_item("shaft", f.shaft_hz)?;
     d.set_item("bpfi", f.bpfi_hz)?;

@@ -114,10 +114,8 @@ impl Diagnosis {
             )));
         }
         let unit = unit.unwrap_or_else(|| "input units".into());
-        py.detach(|| {
-            fused_figure(&path, &self.title, &self.samples, self.fs, report, &unit)
-        })
-        .map_err(value_error)
+        py.detach(|| fused_figure(&path, &self.title, &self.samples, self.fs, report, &unit))
+            .map_err(value_error)
     }
 
     fn __repr__(&self) -> String {
@@ -151,22 +149,35 @@ pub fn diagnose(
 ) -> PyResult<Diagnosis> {
     let b = bearing::resolve(bearing)?;
     let speed = match (shaft_hz, rpm, rpm_range) {
-        (Some(h), None, None) => ShaftSpeed::Nominal { hz: h, uncertainty: speed_uncertainty },
-        (None, Some(r), None) => ShaftSpeed::Nominal { hz: r / 60.0, uncertainty: speed_uncertainty },
+        (Some(h), None, None) => ShaftSpeed::Nominal {
+            hz: h,
+            uncertainty: speed_uncertainty,
+        },
+        (None, Some(r), None) => ShaftSpeed::Nominal {
+            hz: r / 60.0,
+            uncertainty: speed_uncertainty,
+        },
         (None, None, Some((lo, hi))) => {
             if !(lo > 0.0 && hi > lo && hi.is_finite()) {
                 return Err(value_error(format!(
                     "rpm_range must be (MIN, MAX) with 0 < MIN < MAX, got ({lo}, {hi})"
                 )));
             }
-            ShaftSpeed::Range { low_hz: lo / 60.0, high_hz: hi / 60.0 }
+            ShaftSpeed::Range {
+                low_hz: lo / 60.0,
+                high_hz: hi / 60.0,
+            }
         }
         (None, None, None) => {
             return Err(value_error(
                 "give the shaft speed with shaft_hz= or rpm= (or rpm_range=(MIN, MAX))",
             ))
         }
-        _ => return Err(value_error("give one of shaft_hz=, rpm= and rpm_range=, not several")),
+        _ => {
+            return Err(value_error(
+                "give one of shaft_hz=, rpm= and rpm_range=, not several",
+            ))
+        }
     };
     if let ShaftSpeed::Nominal { hz, .. } = speed {
         if !(hz > 0.0 && hz.is_finite()) {
@@ -207,7 +218,10 @@ pub fn diagnose(
     pipeline.kurtogram = true;
     let (report, warnings) = py
         .detach(|| {
-            let warnings: Vec<String> = signal_warnings(samples).iter().map(|w| w.to_string()).collect();
+            let warnings: Vec<String> = signal_warnings(samples)
+                .iter()
+                .map(|w| w.to_string())
+                .collect();
             pipeline.run(samples, fs).map(|r| (r, warnings))
         })
         .map_err(value_error)?;
@@ -223,7 +237,11 @@ pub fn diagnose(
         json: json.to_string(),
         verdict: d.verdict.name().to_string(),
         margin: Some(d.margin),
-        indicators: d.faults.iter().map(|f| (f.kind.name().to_string(), f.margin)).collect(),
+        indicators: d
+            .faults
+            .iter()
+            .map(|f| (f.kind.name().to_string(), f.margin))
+            .collect(),
         warnings,
         samples: samples.to_vec(),
         fs,

@@ -125,7 +125,8 @@ pub fn simulate_bearing<'py>(
     out.set_item("fs", fs)?;
     out.set_item(
         "metadata",
-        py.import("json")?.call_method1("loads", (meta.to_string(),))?,
+        py.import("json")?
+            .call_method1("loads", (meta.to_string(),))?,
     )?;
     Ok(out)
 }

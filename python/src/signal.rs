@@ -11,6 +11,9 @@ use pyo3::types::PyDict;
 
 use crate::arrays::{signal, value_error};
 
+/// Two arrays, as SciPy returns `(f, values)`.
+type Pair<'py> = PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>;
+
 /// `feature=`: one name, a list of names, or `"all"` (the ten features).
 fn feature_set(feature: &Bound<'_, PyAny>) -> PyResult<FeatureSet> {
     let parse = |name: &str| {
@@ -73,7 +76,10 @@ pub fn feature_plot<'py>(
     let out = PyDict::new(py);
     let n: Vec<i64> = plot.segment_sizes().iter().map(|&n| n as i64).collect();
     out.set_item("n", PyArray1::from_vec(py, n))?;
-    out.set_item("frequency_hz", PyArray1::from_vec(py, plot.frequencies_hz()))?;
+    out.set_item(
+        "frequency_hz",
+        PyArray1::from_vec(py, plot.frequencies_hz()),
+    )?;
     out.set_item("time_s", PyArray1::from_vec(py, plot.times_s()))?;
     for &f in plot.features() {
         if let Some(v) = plot.values(f) {
@@ -121,12 +127,7 @@ pub fn preprocess<'py>(
 /// one-sided. Returns `(f, psd)`.
 #[pyfunction]
 #[pyo3(signature = (x, fs, nperseg = 256))]
-pub fn welch<'py>(
-    py: Python<'py>,
-    x: &Bound<'py, PyAny>,
-    fs: f64,
-    nperseg: usize,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+pub fn welch<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, fs: f64, nperseg: usize) -> Pair<'py> {
     let x = signal(x, "x")?;
     let samples = x.as_slice();
     let s = py
@@ -150,7 +151,7 @@ pub fn envelope_spectrum<'py>(
     fs: f64,
     band_hz: Option<(f64, f64)>,
     max_hz: Option<f64>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> Pair<'py> {
     let x = signal(x, "x")?;
     let samples = x.as_slice();
     let (lo, hi) = band_hz.unwrap_or((0.0, fs / 2.0));
@@ -206,8 +207,14 @@ pub fn kurtogram<'py>(
         "bandwidth_hz",
         PyArray1::from_vec(py, k.levels.iter().map(|r| r.bandwidth_hz).collect()),
     )?;
-    out.set_item("kurtosis", PyArray2::from_vec2(py, &kurt).map_err(value_error)?)?;
-    out.set_item("center_hz", PyArray2::from_vec2(py, &centres).map_err(value_error)?)?;
+    out.set_item(
+        "kurtosis",
+        PyArray2::from_vec2(py, &kurt).map_err(value_error)?,
+    )?;
+    out.set_item(
+        "center_hz",
+        PyArray2::from_vec2(py, &centres).map_err(value_error)?,
+    )?;
     match k.best(0.0) {
         Some(b) => {
             let best = PyDict::new(py);
@@ -231,7 +238,7 @@ pub fn spectral_kurtosis<'py>(
     x: &Bound<'py, PyAny>,
     fs: f64,
     nperseg: usize,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> Pair<'py> {
     let x = signal(x, "x")?;
     let samples = x.as_slice();
     let (f, sk) = py
