@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release --example fig52_startup [-- --out DIR --quick]`
 
-use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::core::System;
+use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::InductionMotor;
 use machdiag::motor_study::startup;
 use machdiag::plot::{write_svg, LinePlot, Panel, Series};

@@ -55,7 +55,8 @@ class Diagnosis:
 def diagnose(x: ArrayLike, fs: float, *, bearing: Optional[BearingLike] = None,
              rpm: Optional[float] = None, shaft_hz: Optional[float] = None,
              rpm_range: Optional[Tuple[float, float]] = None,
-             speed_uncertainty: float = 0.02, source: Optional[str] = None) -> Diagnosis: ...
+             speed_uncertainty: float = 0.02, source: Optional[str] = None,
+             kurtogram: bool = True) -> Diagnosis: ...
 
 def feature_plot(x: ArrayLike, fs: float, feature: Union[str, Sequence[str], None] = None,
                  n_min: int = 2, n_max: Optional[int] = None,

@@ -134,8 +134,11 @@ impl Diagnosis {
 /// The speed: `rpm` or `shaft_hz` (with `speed_uncertainty`, default 0.02), or
 /// `rpm_range=(min, max)` when only a range is known. `bearing` is required: a catalog
 /// name (`machdiag.catalog()`) or a `Bearing`. `source` names the record in the result.
+/// `kurtogram=True` (as the command line) also computes the fast kurtogram for the report
+/// and the figure; it does not enter the decision, and `False` saves its time (a quarter of
+/// the pipeline's at 12 kHz, 40 % at 48 kHz).
 #[pyfunction]
-#[pyo3(signature = (x, fs, *, bearing = None, rpm = None, shaft_hz = None, rpm_range = None, speed_uncertainty = 0.02, source = None))]
+#[pyo3(signature = (x, fs, *, bearing = None, rpm = None, shaft_hz = None, rpm_range = None, speed_uncertainty = 0.02, source = None, kurtogram = true))]
 pub fn diagnose(
     py: Python<'_>,
     x: &Bound<'_, PyAny>,
@@ -146,6 +149,7 @@ pub fn diagnose(
     rpm_range: Option<(f64, f64)>,
     speed_uncertainty: f64,
     source: Option<String>,
+    kurtogram: bool,
 ) -> PyResult<Diagnosis> {
     let b = bearing::resolve(bearing)?;
     let speed = match (shaft_hz, rpm, rpm_range) {
@@ -215,7 +219,7 @@ pub fn diagnose(
         });
     }
     let mut pipeline = BearingDiagnosis::new(b.kinematics, speed);
-    pipeline.kurtogram = true;
+    pipeline.kurtogram = kurtogram;
     let (report, warnings) = py
         .detach(|| {
             let warnings: Vec<String> = signal_warnings(samples)
