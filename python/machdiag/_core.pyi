@@ -89,5 +89,9 @@ def observability(sensors: Optional[Sequence[str]] = None, params: Optional[Sequ
                   step_s: float = 0.01, tolerance: float = 1e-9,
                   scaled: bool = True) -> Dict[str, Any]: ...
 
+def ekf_track(t: ArrayLike, measurements: Dict[str, ArrayLike], params: Optional[Sequence[str]] = None, *,
+              initial: Optional[Dict[str, float]] = None, noise: Optional[Dict[str, float]] = None,
+              param_walk: float = 0.05, speed_rad_s: float = 365.0) -> Dict[str, Any]: ...
+
 def input_layout(x: ArrayLike) -> str:
     """'borrowed' (read in place) or 'copied'."""

@@ -36,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(models::motor_startup, m)?)?;
     m.add_function(wrap_pyfunction!(models::motor_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(models::observability, m)?)?;
+    m.add_function(wrap_pyfunction!(models::ekf_track, m)?)?;
     m.add_function(wrap_pyfunction!(arrays::input_layout, m)?)?;
     Ok(())
 }

@@ -1,8 +1,8 @@
-//! Models to arrays: the bearing simulation, the motor start-up, observability.
+//! Models to arrays: the bearing simulation, the motor start-up, observability, the EKF.
 
 use machdiag::bearing::SimulationOptions;
 use machdiag::core::System;
-use machdiag::motor_study::{startup, ObservabilityStudy};
+use machdiag::motor_study::{startup, EkfStudy, ObservabilityStudy};
 use machdiag::simulation::{
     fault_site_named, solver_named, structure_named, BearingScenario, FaultSpec, RoughnessSpec,
     DEFAULT_SENSOR_NOISE_M_S2,
@@ -10,9 +10,9 @@ use machdiag::simulation::{
 use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyUserWarning};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
-use crate::arrays::value_error;
+use crate::arrays::{signal, value_error};
 
 /// `fault=` / `rough=`: None, one name, or a list of names.
 fn names(v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vec<String>> {
@@ -207,4 +207,76 @@ pub fn observability<'py>(
     let report = py.detach(|| study.run()).map_err(value_error)?;
     py.import("json")?
         .call_method1("loads", (report.to_json().to_string(),))
+}
+
+/// Tracks the Table 8 motor's states and the parameters `params` (of the lumped rotor's
+/// R_s1..3, R_m1..3, N_s1..3, R_r, R_br, T_L) from measurements, by the continuous-discrete
+/// extended Kalman filter of `machdiag ekf`: `t` (s, in order) and `measurements`, a dict of
+/// arrays named `i1`, `i2`, `i3` (A), `omega` (rad/s) or `theta` (rad), NaN where a value is
+/// missing. `initial` gives starting guesses of estimated parameters, `noise` the
+/// measurement noise standard deviations per output, `param_walk` the parameters'
+/// random-walk intensity (relative), `speed_rad_s` the initial speed.
+///
+/// Returns a dict: `t`, every filter state as an array (`phi_s_alpha`, ..., then the
+/// parameters), `parameters` (name, estimate, standard_deviation), `mean_nis`, and `summary`
+/// (what `machdiag ekf` prints). A diverged filter (mean NIS beyond 100 × the channels per
+/// row) raises `ValueError`.
+#[pyfunction]
+#[pyo3(signature = (t, measurements, params = None, *, initial = None, noise = None, param_walk = 0.05, speed_rad_s = 365.0))]
+pub fn ekf_track<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    measurements: &Bound<'py, PyDict>,
+    params: Option<Vec<String>>,
+    initial: Option<std::collections::BTreeMap<String, f64>>,
+    noise: Option<std::collections::BTreeMap<String, f64>>,
+    param_walk: f64,
+    speed_rad_s: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let times = signal(t, "t")?.as_slice().to_vec();
+    let mut channels: Vec<(String, Vec<Option<f64>>)> = Vec::new();
+    for (k, v) in measurements.iter() {
+        let name: String = k.extract()?;
+        let values = signal(&v, &name)?;
+        channels.push((
+            name,
+            values
+                .as_slice()
+                .iter()
+                .map(|&x| (!x.is_nan()).then_some(x))
+                .collect(),
+        ));
+    }
+    let study = EkfStudy {
+        params: params.unwrap_or_default(),
+        initial: initial.unwrap_or_default().into_iter().collect(),
+        noise: noise.unwrap_or_default().into_iter().collect(),
+        param_walk,
+        speed_rad_s,
+    };
+    let track = py
+        .detach(|| study.run(&times, &channels))
+        .map_err(value_error)?;
+    let out = PyDict::new(py);
+    out.set_item("t", PyArray1::from_slice(py, &track.times))?;
+    for (j, name) in track.state_names.iter().enumerate() {
+        let col: Vec<f64> = track.states.iter().map(|x| x[j]).collect();
+        out.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    let params = PyList::empty(py);
+    for (name, estimate, sd) in &track.parameters {
+        let d = PyDict::new(py);
+        d.set_item("name", name)?;
+        d.set_item("estimate", estimate)?;
+        d.set_item("standard_deviation", sd)?;
+        params.append(d)?;
+    }
+    out.set_item("parameters", params)?;
+    out.set_item("mean_nis", track.mean_nis)?;
+    out.set_item(
+        "summary",
+        py.import("json")?
+            .call_method1("loads", (track.summary_json().to_string(),))?,
+    )?;
+    Ok(out)
 }

@@ -55,3 +55,46 @@ def test_observability_of_the_rotor_angle():
         machdiag.observability(["flux"])
     with pytest.raises(ValueError, match="asks for 1.200e9 analysis times"):
         machdiag.observability(step_s=1e-9)
+
+
+def test_ekf_tracks_a_stator_resistance():
+    # Truth: the full 34-bar model with R_s1 = 3.0 ohm (Table 8: 2.1), currents and speed at
+    # 2 kHz for 3 s with the filter's default noise levels; the filter (lumped rotor) starts
+    # from R_s1 = 1.0 and ends at 2.972 +- 0.142 ohm.
+    r = machdiag.motor_startup(3.0, 2000.0, params={"R_s1": 3.0})
+    rng = np.random.default_rng(1)
+    m = {k: r[k] + s * rng.standard_normal(len(r["t"]))
+         for k, s in (("i1", 0.05), ("i2", 0.05), ("i3", 0.05), ("omega", 0.5))}
+    tr = machdiag.ekf_track(r["t"], m, ["R_s1"], initial={"R_s1": 1.0}, param_walk=0.2)
+    (p,) = tr["parameters"]
+    assert p["name"] == "R_s1"
+    assert p["estimate"] == pytest.approx(3.0, abs=0.1)
+    assert abs(p["estimate"] - 3.0) < 2 * p["standard_deviation"]
+    assert tr["R_s1"].shape == r["t"].shape and tr["R_s1"][0] < 1.5
+    assert tr["summary"]["schema"] == "machdiag.ekf/1" and tr["summary"]["samples"] == len(r["t"])
+    # missing values (NaN) over 5 ms: the filter predicts across them
+    gap = {k: v.copy() for k, v in m.items()}
+    hole = (r["t"] >= 1.0) & (r["t"] < 1.005)
+    for v in gap.values():
+        v[hole] = np.nan
+    g = machdiag.ekf_track(r["t"], gap, ["R_s1"], initial={"R_s1": 1.0}, param_walk=0.2)
+    assert g["parameters"][0]["estimate"] == pytest.approx(3.0, abs=0.1)
+
+
+def test_ekf_errors():
+    t = np.arange(10) * 1e-3
+    ok = {"i1": np.zeros(10)}
+    with pytest.raises(ValueError, match="unknown parameter 'R_q'"):
+        machdiag.ekf_track(t, ok, ["R_q"])
+    with pytest.raises(ValueError, match="no measured channels"):
+        machdiag.ekf_track(t, {"flux": np.zeros(10)})
+    with pytest.raises(ValueError, match="channel i1 has 9 samples where there are 10 times"):
+        machdiag.ekf_track(t, {"i1": np.zeros(9)})
+    with pytest.raises(ValueError, match=r"row 3: time 0.001 s is before"):
+        machdiag.ekf_track(np.array([0, 1, 2, 1, 4]) * 1e-3, {"i1": np.zeros(5)})
+    with pytest.raises(ValueError, match="row 2: a measurement is not finite"):
+        machdiag.ekf_track(t, {"i1": np.r_[0.0, 0.0, np.inf, np.zeros(7)]})
+    with pytest.raises(ValueError, match="R_r is not estimated"):
+        machdiag.ekf_track(t, ok, initial={"R_r": 1.0})
+    with pytest.raises(ValueError, match="a standard deviation must be positive"):
+        machdiag.ekf_track(t, ok, noise={"i1": -1.0})
