@@ -13,6 +13,7 @@ use std::time::Instant;
 use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::InductionMotor;
+use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     observability_matrix, Analysis, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -26,17 +27,9 @@ fn main() {
     let p = motor.default_params();
     let trajectory = Trajectory::simulate(&motor, &p, &motor.initial_state(), 1.2, step).unwrap();
     let problem = ObservabilityProblem::new(&motor, &[0, 1, 2, 4, 3], &[]);
-    let ss = motor.steady_state(&p, 0.0).unwrap();
     let scaling = Scaling {
         characteristic_frequency: Some(std::f64::consts::TAU * 60.0),
-        column_magnitudes: Some(vec![
-            ss.stator_flux.norm(),
-            ss.stator_flux.norm(),
-            ss.rotor_flux.norm(),
-            ss.rotor_flux.norm(),
-            motor.params().inertia_kg_m2 * ss.speed_rad_s,
-            std::f64::consts::PI,
-        ]),
+        column_magnitudes: Some(state_magnitudes(&motor).unwrap().to_vec()),
     };
     let methods = [
         ("dual (exact AD)", Differentiation::Dual),

@@ -11,6 +11,7 @@
 use machdiag::core::System;
 use machdiag::example_support::ExampleOptions;
 use machdiag::motor::InductionMotor;
+use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -38,15 +39,7 @@ fn main() {
     let trajectory = Trajectory::simulate(&motor, &p, &motor.initial_state(), 1.2, step).unwrap();
     let simulate_s = start.elapsed().as_secs_f64();
     // Steady magnitudes of the states (fluxes per turn, momentum, angle ~ π).
-    let ss = motor.steady_state(&p, 0.0).unwrap();
-    let magnitudes = vec![
-        ss.stator_flux.norm(),
-        ss.stator_flux.norm(),
-        ss.rotor_flux.norm(),
-        ss.rotor_flux.norm(),
-        motor.params().inertia_kg_m2 * ss.speed_rad_s,
-        std::f64::consts::PI,
-    ];
+    let magnitudes = state_magnitudes(&motor).unwrap().to_vec();
     let settings = AnalysisSettings {
         method: Differentiation::ComplexStep,
         tolerance: 1e-9,

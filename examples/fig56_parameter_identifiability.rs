@@ -10,6 +10,7 @@
 use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::{InductionMotor, LumpedRotor};
+use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -23,15 +24,7 @@ fn main() {
     let lumped = LumpedRotor::new(&motor);
     let p = lumped.default_params();
     let trajectory = Trajectory::simulate(&lumped, &p, &lumped.initial_state(), 1.2, step).unwrap();
-    let ss = motor.steady_state(&motor.default_params(), 0.0).unwrap();
-    let state_mag = [
-        ss.stator_flux.norm(),
-        ss.stator_flux.norm(),
-        ss.rotor_flux.norm(),
-        ss.rotor_flux.norm(),
-        motor.params().inertia_kg_m2 * ss.speed_rad_s,
-        std::f64::consts::PI,
-    ];
+    let state_mag = state_magnitudes(&motor).unwrap();
     let names = lumped.param_names();
     let index_of = |n: &str| names.iter().position(|x| x == n).unwrap();
     let sensors = [0usize, 1, 2, 4, 3];

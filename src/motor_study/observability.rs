@@ -8,7 +8,9 @@ use observability::{
 };
 use serde_json::{json, Value};
 
-use super::{lookup, model_error, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S};
+use super::{
+    lookup, model_error, state_magnitudes, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S,
+};
 
 /// What `machdiag observability` analyses: which sensors are measured, which parameters
 /// are identified and which states are left out, along a start-up of `duration_s` sampled
@@ -157,17 +159,7 @@ impl ObservabilityStudy {
         .map_err(model_error)?;
         let problem =
             ObservabilityProblem::new(&model, &outputs, &params).without_states(&excluded);
-        let ss = motor
-            .steady_state(&motor.default_params(), 0.0)
-            .map_err(model_error)?;
-        let state_mag = [
-            ss.stator_flux.norm(),
-            ss.stator_flux.norm(),
-            ss.rotor_flux.norm(),
-            ss.rotor_flux.norm(),
-            motor.params().inertia_kg_m2 * ss.speed_rad_s,
-            std::f64::consts::PI,
-        ];
+        let state_mag = state_magnitudes(&motor)?;
         let names = model.param_names();
         let magnitudes: Vec<f64> = problem
             .unknowns(&model)
