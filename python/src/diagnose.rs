@@ -1,6 +1,7 @@
 //! `diagnose`: the fused decision of `machdiag diagnose` on an array.
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
@@ -20,7 +21,10 @@ use crate::bearing;
 /// prints (schema `machdiag.diagnosis/2`); `plot(path)` writes the command line's figure.
 #[pyclass(frozen, module = "machdiag")]
 pub struct Diagnosis {
-    json: String,
+    /// The `--json` document, built on first use (the verdict does not need it).
+    json: OnceLock<String>,
+    source: String,
+    pipeline: Option<BearingDiagnosis>,
     verdict: String,
     margin: Option<f64>,
     indicators: Vec<(String, f64)>,
@@ -29,6 +33,22 @@ pub struct Diagnosis {
     fs: f64,
     report: Option<DiagnosisReport>,
     title: String,
+}
+
+impl Diagnosis {
+    /// The `--json` document as text (schema 2), built once.
+    fn json_text(&self) -> &str {
+        self.json
+            .get_or_init(|| match (&self.pipeline, &self.report) {
+                (Some(pipeline), Some(report)) => {
+                    let mut v =
+                        fused_json(&self.source, self.samples.len(), self.fs, pipeline, report);
+                    v["warnings"] = self.warnings.iter().cloned().collect();
+                    v.to_string()
+                }
+                _ => String::new(),
+            })
+    }
 }
 
 #[pymethods]
@@ -85,12 +105,13 @@ impl Diagnosis {
 
     /// The whole result as the command line's `--json` prints it (a new dict each call).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?.call_method1("loads", (&self.json,))
+        py.import("json")?
+            .call_method1("loads", (self.json_text(),))
     }
 
     /// The same as a JSON string.
     fn to_json(&self) -> &str {
-        &self.json
+        self.json_text()
     }
 
     /// Writes the figure of `machdiag diagnose --plot` (SVG): the squared envelope spectrum
@@ -205,9 +226,11 @@ pub fn diagnose(
         )));
     }
     if let Some(dead) = BearingDiagnosis::no_signal(samples) {
-        let json = no_signal_json(&source, samples.len(), fs, dead.mean).to_string();
+        let json =
+            OnceLock::from(no_signal_json(&source, samples.len(), fs, dead.mean).to_string());
         return Ok(Diagnosis {
             json,
+            pipeline: None,
             verdict: "no_signal".into(),
             margin: None,
             indicators: Vec::new(),
@@ -215,7 +238,8 @@ pub fn diagnose(
             samples: Vec::new(),
             fs,
             report: None,
-            title: source,
+            title: source.clone(),
+            source,
         });
     }
     let mut pipeline = BearingDiagnosis::new(b.kinematics, speed);
@@ -233,12 +257,10 @@ pub fn diagnose(
         let message = std::ffi::CString::new(w.as_str()).unwrap_or_default();
         PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
     }
-    let mut json = fused_json(&source, samples.len(), fs, &pipeline, &report);
-    json["warnings"] = warnings.iter().cloned().collect();
     let title = figure_title(&source, &pipeline, fs);
     let d = &report.decision;
     Ok(Diagnosis {
-        json: json.to_string(),
+        json: OnceLock::new(),
         verdict: d.verdict.name().to_string(),
         margin: Some(d.margin),
         indicators: d
@@ -251,5 +273,7 @@ pub fn diagnose(
         fs,
         report: Some(report),
         title,
+        source,
+        pipeline: Some(pipeline),
     })
 }
