@@ -39,6 +39,9 @@ def test_parameters_and_errors():
         machdiag.motor_startup(2000.0)
     with pytest.raises(ValueError, match="sampling rate"):
         machdiag.motor_startup(0.1, 0.0)
+    # 1e9 samples asked 48 GB and aborted the interpreter
+    with pytest.raises(ValueError, match=r"1.000e9 samples; at most 1e7"):
+        machdiag.motor_startup(1.0, 1e9)
 
 
 def test_observability_of_the_rotor_angle():

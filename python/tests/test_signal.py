@@ -131,6 +131,9 @@ def test_envelope_spectrum_of_am_carrier_closed_form():
         machdiag.envelope_spectrum(x, fs, band_hz=(4_000.0, 2_000.0))
     with pytest.raises(ValueError, match="Nyquist"):
         machdiag.envelope_spectrum(x, fs, band_hz=(7_000.0, 8_000.0))
+    for bad in (-1.0, 0.0, float("nan")):  # gave a one-bin spectrum
+        with pytest.raises(ValueError, match="highest envelope frequency"):
+            machdiag.envelope_spectrum(x, fs, max_hz=bad)
 
 
 def load_peer(name):

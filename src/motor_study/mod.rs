@@ -145,6 +145,16 @@ pub enum StudyError {
         /// What a consistent filter gives: measured channels per row.
         expected: f64,
     },
+    /// A start-up of more samples than [`MAX_STARTUP_SAMPLES`].
+    #[error("{duration_s} s at {fs} Hz is {samples:.3e} samples; at most {MAX_STARTUP_SAMPLES:.0e} (a lower rate or a shorter start-up)")]
+    TooManySamples {
+        /// The duration (s).
+        duration_s: f64,
+        /// The rate (Hz).
+        fs: f64,
+        /// Their product.
+        samples: f64,
+    },
     /// A sampling rate that is not positive and finite.
     #[error("sampling rate must be positive and finite, got {0} Hz")]
     SamplingRate(f64),
@@ -188,6 +198,10 @@ pub fn state_magnitudes(motor: &InductionMotor) -> Result<[f64; 6], StudyError> 
     ])
 }
 
+/// The most samples a start-up records (each holds six outputs: 10⁷ of them take 480 MB;
+/// 1000 s at 10 kHz).
+pub const MAX_STARTUP_SAMPLES: f64 = 1e7;
+
 /// A simulated start-up: sample times (s) and the motor's outputs per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Startup {
@@ -213,7 +227,8 @@ pub struct Startup {
 /// # Errors
 ///
 /// [`StudyError`]: an unknown or repeated parameter name (the message lists the names), a
-/// duration outside (0, [`MAX_DURATION_S`]], a non-positive rate, or the model's own errors.
+/// duration outside (0, [`MAX_DURATION_S`]], a non-positive rate, more than
+/// [`MAX_STARTUP_SAMPLES`] samples, or the model's own errors.
 pub fn startup(
     duration_s: f64,
     fs: f64,
@@ -224,6 +239,14 @@ pub fn startup(
     }
     if !(fs > 0.0 && fs.is_finite()) {
         return Err(StudyError::SamplingRate(fs));
+    }
+    let samples = duration_s * fs;
+    if samples > MAX_STARTUP_SAMPLES {
+        return Err(StudyError::TooManySamples {
+            duration_s,
+            fs,
+            samples,
+        });
     }
     let motor = InductionMotor::table_8();
     let param_names = motor.param_names();

@@ -93,7 +93,8 @@ pub fn welch_psd(signal: &[f64], fs: f64, segment_len: usize) -> Result<Spectrum
 ///
 /// # Errors
 ///
-/// Input errors, [`FeatureError::InvalidBand`], [`FeatureError::AboveNyquist`].
+/// Input errors, [`FeatureError::InvalidBand`], [`FeatureError::AboveNyquist`],
+/// [`FeatureError::InvalidSetting`] for `max_hz` not positive.
 pub fn squared_envelope_spectrum(
     signal: &[f64],
     fs: f64,
@@ -105,6 +106,7 @@ pub fn squared_envelope_spectrum(
     if !(low_hz >= 0.0 && high_hz > low_hz && high_hz.is_finite()) {
         return Err(FeatureError::InvalidBand { low_hz, high_hz });
     }
+    check_max_hz(max_hz)?;
     let nyquist = fs / 2.0;
     if low_hz >= nyquist {
         return Err(FeatureError::AboveNyquist {
@@ -125,6 +127,20 @@ pub fn squared_envelope_spectrum(
         frequencies_hz: (0..bins).map(|k| k as f64 * fs / n as f64).collect(),
         values: spec[..bins].iter().map(|c| c.norm() / n as f64).collect(),
     })
+}
+
+/// The highest envelope frequency asked for must be positive (∞: up to f_s/2); a negative
+/// or NaN value gave a one-bin spectrum.
+pub(crate) fn check_max_hz(max_hz: f64) -> Result<(), FeatureError> {
+    if max_hz > 0.0 {
+        Ok(())
+    } else {
+        Err(FeatureError::InvalidSetting {
+            name: "highest envelope frequency (Hz)",
+            value: max_hz,
+            range: "(0, ∞)",
+        })
+    }
 }
 
 /// The analytic signal of the band `[lo, hi]`: positive frequencies doubled, negative ones

@@ -175,3 +175,26 @@ fn impossible_geometry_speeds_and_settings() {
     assert!(Preprocessing::default().with_decimation(0).is_err());
     assert!(features(&[1.0], FeatureSet::empty()).is_err());
 }
+
+#[test]
+fn envelope_spectra_refuse_a_highest_frequency_that_is_not_positive() {
+    use featureplot::methods::envelope::squared_envelope;
+    use featureplot::spectral::squared_envelope_spectrum;
+    let x: Vec<f64> = (0..4096)
+        .map(|i| ((i * 7919) % 101) as f64 - 50.0)
+        .collect();
+    for bad in [-1.0, 0.0, f64::NAN] {
+        for err in [
+            squared_envelope_spectrum(&x, 1000.0, 10.0, 400.0, bad).unwrap_err(),
+            squared_envelope(&x, 1000.0, (10.0, 400.0), bad).unwrap_err(),
+        ] {
+            assert!(
+                matches!(err, FeatureError::InvalidSetting { name, .. } if name.contains("highest envelope frequency")),
+                "{bad}: {err}"
+            );
+        }
+    }
+    // ∞ means up to the Nyquist frequency.
+    let s = squared_envelope_spectrum(&x, 1000.0, 10.0, 400.0, f64::INFINITY).unwrap();
+    assert_eq!(s.frequencies_hz.len(), 2049);
+}

@@ -262,7 +262,8 @@ impl SignalSpectrum {
     ///
     /// # Errors
     ///
-    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2.
+    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2,
+    /// [`FeatureError::InvalidSetting`] for `max_hz` not positive.
     pub fn squared_envelope(
         &self,
         band_hz: (f64, f64),
@@ -276,7 +277,8 @@ impl SignalSpectrum {
     ///
     /// # Errors
     ///
-    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2.
+    /// [`FeatureError::InvalidBand`] for a malformed band or one above f_s/2,
+    /// [`FeatureError::InvalidSetting`] for `max_hz` not positive.
     pub fn squared_envelope_with(
         &self,
         planner: &mut rustfft::FftPlanner<f64>,
@@ -292,6 +294,7 @@ impl SignalSpectrum {
                 high_hz: hi,
             });
         }
+        crate::spectral::check_max_hz(max_hz)?;
         let hi = hi.min(nyquist);
         let resolution = fs / n as f64;
         // Positive-frequency bins with a non-zero gain (raised-cosine edges 5 % of the band).
