@@ -109,6 +109,14 @@ def test_welch_equals_scipy(nperseg):
     np.testing.assert_allclose(p, pr, rtol=1e-13)
 
 
+def test_welch_errors():
+    x = np.random.default_rng(1).standard_normal(100)
+    with pytest.raises(ValueError, match=r"Welch segment length \(samples\) = 0"):
+        machdiag.welch(x, 100.0, nperseg=0)
+    with pytest.raises(ValueError, match="signal has 100 samples, at least 256"):
+        machdiag.welch(x, 100.0)
+
+
 def test_envelope_spectrum_of_am_carrier_closed_form():
     # x = (1 + m cos 2 pi fm t) cos 2 pi fc t: |a|^2 = 1 + m^2/2 + 2 m cos(wm t) + m^2/2 cos(2 wm t),
     # so |FFT|/N of |a|^2 - mean is m at fm and m^2/4 at 2 fm.

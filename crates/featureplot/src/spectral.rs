@@ -35,16 +35,18 @@ impl Spectrum {
 ///
 /// # Errors
 ///
-/// [`FeatureError::SignalTooShort`] when the signal is shorter than one segment or the
-/// segment shorter than 8, plus the usual input errors.
+/// [`FeatureError::InvalidSetting`] for a segment shorter than 8 samples,
+/// [`FeatureError::SignalTooShort`] when the signal is shorter than one segment, plus the
+/// usual input errors.
 pub fn welch_psd(signal: &[f64], fs: f64, segment_len: usize) -> Result<Spectrum, FeatureError> {
-    FeatureError::check_signal(signal, fs, segment_len.max(8))?;
     if segment_len < 8 {
-        return Err(FeatureError::SignalTooShort {
-            len: segment_len,
-            min: 8,
+        return Err(FeatureError::InvalidSetting {
+            name: "Welch segment length (samples)",
+            value: segment_len as f64,
+            range: "[8, N]",
         });
     }
+    FeatureError::check_signal(signal, fs, segment_len)?;
     let step = segment_len / 2;
     // Periodic Hann window (scipy's default for spectral estimation).
     let window: Vec<f64> = (0..segment_len)

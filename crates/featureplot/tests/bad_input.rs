@@ -198,3 +198,21 @@ fn envelope_spectra_refuse_a_highest_frequency_that_is_not_positive() {
     let s = squared_envelope_spectrum(&x, 1000.0, 10.0, 400.0, f64::INFINITY).unwrap();
     assert_eq!(s.frequencies_hz.len(), 2049);
 }
+
+#[test]
+fn welch_names_a_segment_too_short_as_the_segment() {
+    use featureplot::spectral::welch_psd;
+    let x = vec![1.0, -1.0, 0.5, 0.25, -0.5, 2.0, 0.0, 1.0, -2.0, 0.5];
+    for seg in [0, 7] {
+        let err = welch_psd(&x, 100.0, seg).unwrap_err();
+        assert!(
+            matches!(err, FeatureError::InvalidSetting { name, value, .. } if name.contains("Welch segment") && value == seg as f64),
+            "{seg}: {err}"
+        );
+    }
+    // A segment longer than the signal: the signal is too short for it.
+    assert!(matches!(
+        welch_psd(&x, 100.0, 16).unwrap_err(),
+        FeatureError::SignalTooShort { len: 10, min: 16 }
+    ));
+}
