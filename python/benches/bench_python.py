@@ -83,10 +83,27 @@ def main():
             continue
         t_peer = best(peer, 1 if "nine" in name else repeat)
         print(f"{name:48s} {t_ours * 1e3:15.2f} ms {t_peer * 1e3:14.1f} ms {t_peer / t_ours:7.1f}x")
-    # The binding's own cost: a call that does no work beyond reading the array.
-    y = noise(12_000.0, 10.0)
+    # The binding's own cost: diagnose() from Python against the Rust pipeline alone, timed
+    # inside the same extension (the same build), interleaved call by call so that the
+    # machine's drift falls on both; medians and minima of 3 x `repeat` pairs.
+    from machdiag import _core
+    print(f"{'binding overhead (median / min)':40s} {'diagnose()':>20s} {'Rust pipeline':>20s} {'overhead':>16s}")
+    for rate in (12_000.0, 48_000.0):
+        y = noise(rate, 10.0)
+        for kurt in (False, True):
+            t_py, t_rs = [], []
+            for _ in range(3 * repeat):
+                t = time.perf_counter()
+                machdiag.diagnose(y, rate, shaft_hz=29.95, bearing="skf-6205", kurtogram=kurt)
+                t_py.append(time.perf_counter() - t)
+                t_rs.append(_core._time_pipeline(y, rate, 29.95, "skf-6205", kurtogram=kurt, repeat=1))
+            mp, mr = np.median(t_py), np.median(t_rs)
+            lp, lr = min(t_py), min(t_rs)
+            label = f"10 s at {rate / 1e3:.0f} kHz" + (", with the kurtogram" if kurt else "")
+            print(f"{label:40s} {mp * 1e3:8.2f} / {lp * 1e3:6.2f} ms {mr * 1e3:8.2f} / {lr * 1e3:6.2f} ms"
+                  f" {100 * (mp - mr) / mr:6.2f} / {100 * (lp - lr) / lr:5.2f} %")
     t_call = best(lambda: [machdiag.input_layout(y) for _ in range(1000)], repeat) / 1000
-    print(f"call overhead (input_layout of a 10 s, 12 kHz array): {t_call * 1e6:.2f} us")
+    print(f"a call reading a 10 s, 48 kHz array in place (input_layout): {t_call * 1e6:.2f} us")
 
 
 if __name__ == "__main__":

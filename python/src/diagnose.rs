@@ -277,3 +277,41 @@ pub fn diagnose(
         pipeline: Some(pipeline),
     })
 }
+
+/// For benchmarks: the best of `repeat` wall times (s) of the Rust work of `diagnose` (the
+/// dead-sensor check, the record's warnings, `BearingDiagnosis::run`, its report dropped),
+/// measured inside this extension, so
+/// that `python/benches/bench_python.py` can tell the binding's own cost from the work.
+#[pyfunction]
+#[pyo3(signature = (x, fs, shaft_hz, bearing, kurtogram = true, repeat = 5))]
+pub fn _time_pipeline(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    fs: f64,
+    shaft_hz: f64,
+    bearing: &Bound<'_, PyAny>,
+    kurtogram: bool,
+    repeat: usize,
+) -> PyResult<f64> {
+    let b = bearing::resolve(Some(bearing))?;
+    let x = signal(x, "x")?;
+    let samples = x.as_slice();
+    let mut pipeline = BearingDiagnosis::new(b.kinematics, ShaftSpeed::nominal(shaft_hz));
+    pipeline.kurtogram = kurtogram;
+    py.detach(|| {
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat.max(1) {
+            // What `diagnose` runs in Rust: the dead-sensor check, the record's warnings and
+            // the pipeline, its report dropped inside the timing as a discarded Python
+            // result is.
+            let start = std::time::Instant::now();
+            if BearingDiagnosis::no_signal(samples).is_none() {
+                std::hint::black_box(signal_warnings(samples));
+                pipeline.run(samples, fs)?;
+            }
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        Ok(best)
+    })
+    .map_err(|e: machdiag::featureplot::FeatureError| value_error(e))
+}

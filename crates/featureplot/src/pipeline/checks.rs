@@ -72,21 +72,32 @@ pub const CLIPPING_SAMPLES: usize = 8;
 /// converter delivers ~65,000 levels; a working accelerometer's noise spans dozens).
 pub const FEW_LEVELS: usize = 16;
 
+/// The number of distinct finite values of `signal` (−0 counted as 0) when it is below
+/// `limit`, else `None`: one pass that stops at the `limit`-th distinct value (a sound
+/// record reaches it within its first samples; sorting every sample to count them cost
+/// 6 % of the whole diagnosis).
+fn levels_below(signal: &[f64], limit: usize) -> Option<usize> {
+    let mut seen: Vec<u64> = Vec::with_capacity(limit);
+    for v in signal.iter().filter(|v| v.is_finite()) {
+        let bits = (v + 0.0).to_bits();
+        if !seen.contains(&bits) {
+            if seen.len() + 1 >= limit {
+                return None;
+            }
+            seen.push(bits);
+        }
+    }
+    Some(seen.len())
+}
+
 /// The warnings about the record `signal` (empty for a sound measurement).
 pub fn signal_warnings(signal: &[f64]) -> Vec<SignalWarning> {
     let mut out = Vec::new();
-    let mut values: Vec<u64> = signal
-        .iter()
-        .filter(|v| v.is_finite())
-        .map(|v| (v + 0.0).to_bits())
-        .collect();
-    values.sort_unstable();
-    values.dedup();
-    if signal.len() >= 4 * FEW_LEVELS && values.len() > 1 && values.len() < FEW_LEVELS {
-        // A few levels: the extremes are met often by quantisation, not clipping.
-        return vec![SignalWarning::FewLevels {
-            levels: values.len(),
-        }];
+    if signal.len() >= 4 * FEW_LEVELS {
+        if let Some(levels) = levels_below(signal, FEW_LEVELS).filter(|&n| n > 1) {
+            // A few levels: the extremes are met often by quantisation, not clipping.
+            return vec![SignalWarning::FewLevels { levels }];
+        }
     }
     let peak = signal
         .iter()
@@ -163,5 +174,17 @@ mod tests {
             signal_warnings(&q),
             vec![SignalWarning::FewLevels { levels: 5 }]
         );
+        // 15 levels (with −0 and 0 one level) are few; 16 are not.
+        let r: Vec<f64> = (0..1_000)
+            .map(|k| if k == 3 { -0.0 } else { (k % 15) as f64 })
+            .collect();
+        assert_eq!(
+            signal_warnings(&r),
+            vec![SignalWarning::FewLevels { levels: 15 }]
+        );
+        let r16: Vec<f64> = (0..1_000).map(|k| (k % 16) as f64).collect();
+        assert!(!signal_warnings(&r16)
+            .iter()
+            .any(|w| matches!(w, SignalWarning::FewLevels { .. })));
     }
 }
