@@ -13,7 +13,7 @@ use induction_motor::InductionMotor;
 mod ekf;
 mod observability;
 
-pub use self::ekf::{EkfStudy, EkfTrack};
+pub use self::ekf::{EkfStudy, EkfTrack, DEFAULT_NOISE, DIVERGED_NIS_RATIO, MAX_SUBSTEP_S};
 pub use self::observability::{ObservabilityReport, ObservabilityStudy};
 
 /// What a motor study refuses, with the offending value.
