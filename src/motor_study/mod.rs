@@ -3,6 +3,27 @@
 //! identifiability analysis along that start-up ([`ObservabilityStudy`]), and the extended
 //! Kalman filter that tracks the states and chosen parameters from measurements
 //! ([`EkfStudy`]).
+//!
+//! ```
+//! use machdiag::motor_study::{startup, ObservabilityStudy};
+//!
+//! // 0.2 s of the start-up at 5 kHz with a stator asymmetry (R_s1 2.1 → 2.5 Ω).
+//! let run = startup(0.2, 5_000.0, &[("R_s1".to_string(), 2.5)]).unwrap();
+//! assert_eq!(run.names, ["i1", "i2", "i3", "omega", "theta", "torque"]);
+//! assert_eq!(run.times.len(), 1001);
+//! // Kirchhoff at the star point: the phase currents sum to zero at every sample.
+//! let peak = run.outputs[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+//! for k in 0..run.times.len() {
+//!     let sum = run.outputs[0][k] + run.outputs[1][k] + run.outputs[2][k];
+//!     assert!(sum.abs() < 1e-9 * peak);
+//! }
+//!
+//! // From the three currents alone the rotor angle is unobservable (fig. 54: rank 5 of 6).
+//! let study = ObservabilityStudy { step_s: 0.2, ..ObservabilityStudy::default() };
+//! let report = study.run().unwrap();
+//! assert!(report.rank.iter().all(|&r| r == 5));
+//! assert_eq!(report.add_sensor[0].0, "theta");
+//! ```
 
 use bondgraph_core::integrate::{
     Dopri5, Dopri5Options, OutputRecorder, SampleGrid, Stats, SystemOde,
