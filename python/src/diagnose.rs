@@ -80,7 +80,10 @@ impl Diagnosis {
     /// The faults reported (list of str; two or more for `multiple`).
     #[getter]
     fn faults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.to_dict(py)?.get_item("faults")
+        match self.to_dict(py)?.get_item("faults") {
+            Ok(v) => Ok(v),
+            Err(_) => Ok(PyList::empty(py).into_any()),
+        }
     }
 
     /// The evidence behind the verdict: each fault's decision (margin, method,
@@ -121,9 +124,11 @@ impl Diagnosis {
     #[pyo3(signature = (path, unit = None))]
     fn plot(&self, py: Python<'_>, path: PathBuf, unit: Option<String>) -> PyResult<()> {
         let Some(report) = &self.report else {
-            return Err(PyValueError::new_err(
-                "no figure for a constant record (verdict no_signal)",
-            ));
+            return Err(PyValueError::new_err(if self.verdict == "no_signal" {
+                "no figure for a constant record (verdict no_signal)"
+            } else {
+                "no figure: this result was unpickled, and the record behind the figure stays where it was diagnosed"
+            }));
         };
         if !path
             .extension()
@@ -137,6 +142,15 @@ impl Diagnosis {
         let unit = unit.unwrap_or_else(|| "input units".into());
         py.detach(|| fused_figure(&path, &self.title, &self.samples, self.fs, report, &unit))
             .map_err(value_error)
+    }
+
+    /// Pickling (Dask, multiprocessing) keeps the result and its `--json` document; the
+    /// record and the spectra behind `plot()` stay where the diagnosis ran.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let rebuild = py
+            .import("machdiag._core")?
+            .getattr("_diagnosis_from_json")?;
+        Ok((rebuild, (self.json_text().to_string(),)))
     }
 
     fn __repr__(&self) -> String {
@@ -314,4 +328,41 @@ pub fn _time_pipeline(
         Ok(best)
     })
     .map_err(|e: machdiag::featureplot::FeatureError| value_error(e))
+}
+
+/// Rebuilds a `Diagnosis` from its `--json` document (what pickling keeps): verdict,
+/// margin, indicators, warnings and the document itself; no figure.
+#[pyfunction]
+pub fn _diagnosis_from_json(json: String) -> PyResult<Diagnosis> {
+    let v: serde_json::Value = serde_json::from_str(&json).map_err(value_error)?;
+    let text = |key: &str| v[key].as_str().unwrap_or_default().to_string();
+    let indicators = v["decision"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|f| Some((f["kind"].as_str()?.to_string(), f["margin"].as_f64()?)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let warnings = v["warnings"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|w| w.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    Ok(Diagnosis {
+        verdict: text("verdict"),
+        margin: v["margin"].as_f64(),
+        indicators,
+        warnings,
+        samples: Vec::new(),
+        fs: v["sampling_hz"].as_f64().unwrap_or(f64::NAN),
+        report: None,
+        title: text("source"),
+        source: text("source"),
+        pipeline: None,
+        json: OnceLock::from(json),
+    })
 }

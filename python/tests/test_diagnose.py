@@ -77,6 +77,18 @@ def test_result_object():
     assert {"envelope_whitened", "envelope_bands"} <= methods
 
 
+def test_pickling_keeps_the_result():
+    import pickle
+    d = machdiag.diagnose(synthetic("ball"), FS, rpm=RPM, bearing="skf-6205", source="b.f32")
+    e = pickle.loads(pickle.dumps(d))
+    assert (e.verdict, e.margin, e.indicators, e.faults, e.warnings) == (d.verdict, d.margin, d.indicators, d.faults, d.warnings)
+    assert e.to_dict() == d.to_dict() and e.evidence == d.evidence
+    with pytest.raises(ValueError, match="unpickled"):
+        e.plot("x.svg")
+    n = pickle.loads(pickle.dumps(machdiag.diagnose(np.zeros(1000), FS, rpm=RPM, bearing="skf-6205")))
+    assert n.verdict == "no_signal" and n.margin is None
+
+
 def test_plot(tmp_path):
     d = machdiag.diagnose(synthetic("outer_race"), FS, rpm=RPM, bearing="skf-6205", source="x.f32")
     out = tmp_path / "fig.svg"
@@ -136,6 +148,7 @@ def test_real_records(record, fs, rpm, want):
 def test_no_signal():
     d = machdiag.diagnose(np.full(5000, 0.25), FS, rpm=RPM, bearing="skf-6205")
     assert d.verdict == "no_signal" and d.margin is None and d.indicators == {}
+    assert d.faults == [] and d.evidence == [] and d.warnings == []
     assert "constant" in d.to_dict()["reason"]
     with pytest.raises(ValueError, match="no_signal"):
         d.plot("x.svg")
