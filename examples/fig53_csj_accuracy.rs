@@ -13,7 +13,6 @@ use std::time::Instant;
 use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::InductionMotor;
-use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     observability_matrix, Analysis, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -29,7 +28,7 @@ fn main() {
     let problem = ObservabilityProblem::new(&motor, &[0, 1, 2, 4, 3], &[]);
     let scaling = Scaling {
         characteristic_frequency: Some(std::f64::consts::TAU * 60.0),
-        column_magnitudes: Some(state_magnitudes(&motor).unwrap().to_vec()),
+        column_magnitudes: Some(motor.state_magnitudes().unwrap().to_vec()),
     };
     let methods = [
         ("dual (exact AD)", Differentiation::Dual),

@@ -11,7 +11,6 @@
 use machdiag::core::System;
 use machdiag::example_support::ExampleOptions;
 use machdiag::motor::InductionMotor;
-use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -39,7 +38,7 @@ fn main() {
     let trajectory = Trajectory::simulate(&motor, &p, &motor.initial_state(), 1.2, step).unwrap();
     let simulate_s = start.elapsed().as_secs_f64();
     // Steady magnitudes of the states (fluxes per turn, momentum, angle ~ π).
-    let magnitudes = state_magnitudes(&motor).unwrap().to_vec();
+    let magnitudes = motor.state_magnitudes().unwrap().to_vec();
     let settings = AnalysisSettings {
         method: Differentiation::ComplexStep,
         tolerance: 1e-9,

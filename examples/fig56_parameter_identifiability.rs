@@ -10,7 +10,6 @@
 use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::{InductionMotor, LumpedRotor};
-use machdiag::motor_study::state_magnitudes;
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
@@ -24,7 +23,7 @@ fn main() {
     let lumped = LumpedRotor::new(&motor);
     let p = lumped.default_params();
     let trajectory = Trajectory::simulate(&lumped, &p, &lumped.initial_state(), 1.2, step).unwrap();
-    let state_mag = state_magnitudes(&motor).unwrap();
+    let state_mag = motor.state_magnitudes().unwrap();
     let names = lumped.param_names();
     let index_of = |n: &str| names.iter().position(|x| x == n).unwrap();
     let sensors = [0usize, 1, 2, 4, 3];

@@ -197,28 +197,6 @@ pub const MAX_DURATION_S: f64 = 1_000.0;
 /// (10⁴ times: 12 s on one core).
 pub const MAX_ANALYSIS_TIMES: f64 = 20_000.0;
 
-/// The steady no-load magnitudes of the motor's six states (stator and rotor flux linkages
-/// per turn, α and β; the momentum J·ω; the angle, π): the column scales that make the
-/// observability matrix's singular values comparable (the examples of figs. 53–56 and
-/// [`ObservabilityStudy`] use them).
-///
-/// # Errors
-///
-/// The steady-state solution's error, as [`StudyError::Model`].
-pub fn state_magnitudes(motor: &InductionMotor) -> Result<[f64; 6], StudyError> {
-    let ss = motor
-        .steady_state(&motor.default_params(), 0.0)
-        .map_err(model_error)?;
-    Ok([
-        ss.stator_flux.norm(),
-        ss.stator_flux.norm(),
-        ss.rotor_flux.norm(),
-        ss.rotor_flux.norm(),
-        motor.params().inertia_kg_m2 * ss.speed_rad_s,
-        std::f64::consts::PI,
-    ])
-}
-
 /// The most samples a start-up records (each holds six outputs: 10⁷ of them take 480 MB;
 /// 1000 s at 10 kHz).
 pub const MAX_STARTUP_SAMPLES: f64 = 1e7;

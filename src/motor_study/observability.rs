@@ -8,9 +8,7 @@ use observability::{
 };
 use serde_json::{json, Value};
 
-use super::{
-    lookup, model_error, state_magnitudes, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S,
-};
+use super::{lookup, model_error, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S};
 
 /// What `machdiag observability` analyses: which sensors are measured, which parameters
 /// are identified and which states are left out, along a start-up of `duration_s` sampled
@@ -159,7 +157,7 @@ impl ObservabilityStudy {
         .map_err(model_error)?;
         let problem =
             ObservabilityProblem::new(&model, &outputs, &params).without_states(&excluded);
-        let state_mag = state_magnitudes(&motor)?;
+        let state_mag = motor.state_magnitudes().map_err(model_error)?;
         let names = model.param_names();
         let magnitudes: Vec<f64> = problem
             .unknowns(&model)

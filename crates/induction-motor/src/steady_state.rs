@@ -5,6 +5,7 @@
 //! T_e = n_p b Im(φ̂_s* φ̂_r), and the speed follows from T_e(ω) = R_br ω + T_L on the
 //! motoring branch (the crossing nearest synchronous speed).
 
+use bondgraph_core::System;
 use num_complex::Complex64;
 
 use crate::error::MotorError;
@@ -179,5 +180,25 @@ impl InductionMotor {
             }
         }
         self.phasor(0.5 * (lo + hi), p)
+    }
+
+    /// The steady no-load magnitudes of the six states at the default parameters (the
+    /// stator and rotor flux linkages per turn for the α and β states, the momentum J·ω,
+    /// and π for the angle): the column scales that make an observability matrix's
+    /// singular values comparable (figs. 53–56).
+    ///
+    /// # Errors
+    ///
+    /// As [`InductionMotor::steady_state`].
+    pub fn state_magnitudes(&self) -> Result<[f64; 6], MotorError> {
+        let ss = self.steady_state(&self.default_params(), 0.0)?;
+        Ok([
+            ss.stator_flux.norm(),
+            ss.stator_flux.norm(),
+            ss.rotor_flux.norm(),
+            ss.rotor_flux.norm(),
+            self.params().inertia_kg_m2 * ss.speed_rad_s,
+            std::f64::consts::PI,
+        ])
     }
 }

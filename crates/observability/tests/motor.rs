@@ -10,15 +10,7 @@ use observability::{
 };
 
 fn magnitudes(motor: &InductionMotor) -> Vec<f64> {
-    let ss = motor.steady_state(&motor.default_params(), 0.0).unwrap();
-    vec![
-        ss.stator_flux.norm(),
-        ss.stator_flux.norm(),
-        ss.rotor_flux.norm(),
-        ss.rotor_flux.norm(),
-        motor.params().inertia_kg_m2 * ss.speed_rad_s,
-        std::f64::consts::PI,
-    ]
+    motor.state_magnitudes().unwrap().to_vec()
 }
 
 #[test]
