@@ -105,6 +105,61 @@ pub fn fault_site_named(name: &str, what: &str) -> Result<FaultSite, String> {
     })
 }
 
+/// The faults `names` name (`inner`, `outer`, `ball`; `none` is skipped), as `simulate
+/// --fault` takes them: each `width_mm` × `depth_mm` (default its site's
+/// [`FaultSite::default_size_mm`]) at `location_deg` from the load line.
+///
+/// # Errors
+///
+/// An unknown name, as [`fault_site_named`].
+pub fn fault_specs(
+    names: &[String],
+    width_mm: Option<f64>,
+    depth_mm: Option<f64>,
+    location_deg: f64,
+) -> Result<Vec<FaultSpec>, String> {
+    names
+        .iter()
+        .filter(|name| !name.eq_ignore_ascii_case("none"))
+        .map(|name| {
+            let site = fault_site_named(name, "fault")?;
+            let (w, d) = site.default_size_mm();
+            Ok(FaultSpec {
+                site,
+                width_mm: width_mm.unwrap_or(w),
+                depth_mm: depth_mm.unwrap_or(d),
+                location_deg,
+            })
+        })
+        .collect()
+}
+
+/// The rough surfaces `names` name, as `simulate --rough` takes them: each `rms_um` RMS
+/// with `correlation_length_mm`, the k-th seeded `seed + k` (independent profiles).
+///
+/// # Errors
+///
+/// An unknown name, as [`fault_site_named`].
+pub fn roughness_specs(
+    names: &[String],
+    rms_um: f64,
+    correlation_length_mm: f64,
+    seed: u64,
+) -> Result<Vec<RoughnessSpec>, String> {
+    names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            Ok(RoughnessSpec {
+                site: fault_site_named(name, "rough surface")?,
+                rms_um,
+                correlation_length_mm,
+                seed: seed.wrapping_add(i as u64),
+            })
+        })
+        .collect()
+}
+
 /// The integrator `name` names, as `simulate --solver` takes it.
 ///
 /// # Errors

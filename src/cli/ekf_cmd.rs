@@ -7,7 +7,7 @@ use clap::Args;
 use machdiag::motor_study::{EkfStudy, StudyError};
 
 use super::say;
-use super::{write_file, CliError};
+use super::{comma_list, write_file, CliError};
 
 /// Arguments of `machdiag ekf`.
 #[derive(Debug, Args)]
@@ -121,11 +121,9 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
             parse(time_col)?
                 .ok_or_else(|| CliError::Usage(format!("line {}: missing time", k + 2)))?,
         );
-        let mut ch = channels.iter_mut();
-        for c in (0..header.len()).filter(|&c| c != time_col) {
-            if let Some((_, v)) = ch.next() {
-                v.push(parse(c)?);
-            }
+        let columns = (0..header.len()).filter(|&c| c != time_col);
+        for (c, (_, v)) in columns.zip(channels.iter_mut()) {
+            v.push(parse(c)?);
         }
     }
     if times.is_empty() {
@@ -135,13 +133,7 @@ pub fn run(args: EkfArgs) -> Result<(), CliError> {
         )));
     }
     let study = EkfStudy {
-        params: args
-            .params
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .map(String::from)
-            .collect(),
+        params: comma_list(&args.params),
         initial: args.initial.clone(),
         noise: args.noise.clone(),
         param_walk: args.param_walk,

@@ -167,6 +167,15 @@ impl BearingArgs {
 /// The catalog's names, for error messages.
 const CATALOG: &str = "mb-er16k, skf-6205, skf-6203";
 
+/// The names of a comma-separated option (`--sensors i1,i2`), trimmed, blanks dropped.
+pub fn comma_list(s: &str) -> Vec<String> {
+    s.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect()
+}
+
 /// Reads `path` with the input options; returns the (windowed) samples and the sampling rate.
 pub fn load(path: &std::path::Path, args: &InputArgs) -> Result<(Vec<f64>, f64), CliError> {
     let format = match args.format {

@@ -4,7 +4,7 @@ use clap::Args;
 use machdiag::motor_study::{ObservabilityStudy, StudyError, MAX_ANALYSIS_TIMES, MAX_DURATION_S};
 
 use super::say;
-use super::CliError;
+use super::{comma_list, CliError};
 
 /// Arguments of `machdiag observability`.
 #[derive(Debug, Args)]
@@ -36,7 +36,6 @@ pub struct ObservabilityArgs {
     pub json: bool,
 }
 
-/// The indices of a comma-separated list of names; an unknown or repeated name is an error.
 /// A study error in the command line's words (its flags instead of the field names).
 fn flag_words(e: StudyError) -> String {
     match e {
@@ -58,19 +57,11 @@ fn flag_words(e: StudyError) -> String {
     }
 }
 
-fn list(s: &str) -> Vec<String> {
-    s.split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .map(String::from)
-        .collect()
-}
-
 pub fn run(args: ObservabilityArgs) -> Result<(), CliError> {
     let study = ObservabilityStudy {
-        sensors: list(&args.sensors),
-        params: list(&args.params),
-        exclude: list(&args.exclude),
+        sensors: comma_list(&args.sensors),
+        params: comma_list(&args.params),
+        exclude: comma_list(&args.exclude),
         duration_s: args.duration_s,
         step_s: args.step_s,
         tolerance: args.tolerance,

@@ -7,8 +7,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use machdiag::bearing::SimulationOptions;
 use machdiag::simulation::{
-    fault_site_named, solver_named, structure_named, write_csv, write_wav, BearingScenario,
-    FaultSpec, RoughnessSpec, DEFAULT_SENSOR_NOISE_M_S2,
+    fault_specs, roughness_specs, solver_named, structure_named, write_csv, write_wav,
+    BearingScenario, DEFAULT_SENSOR_NOISE_M_S2,
 };
 
 use super::{write_file, CliError};
@@ -104,30 +104,20 @@ pub struct SimulateArgs {
 impl SimulateArgs {
     /// The scenario these arguments describe.
     pub fn scenario(&self) -> Result<BearingScenario, CliError> {
-        let mut faults = Vec::new();
-        for name in &self.faults {
-            if name.eq_ignore_ascii_case("none") {
-                continue;
-            }
-            let site = fault_site_named(name, "fault").map_err(CliError::Usage)?;
-            let (w, d) = site.default_size_mm();
-            faults.push(FaultSpec {
-                site,
-                width_mm: self.width_mm.unwrap_or(w),
-                depth_mm: self.depth_mm.unwrap_or(d),
-                location_deg: self.location_deg,
-            });
-        }
-        let mut roughness = Vec::new();
-        for (i, name) in self.rough.iter().enumerate() {
-            let site = fault_site_named(name, "rough surface").map_err(CliError::Usage)?;
-            roughness.push(RoughnessSpec {
-                site,
-                rms_um: self.rough_rms_um,
-                correlation_length_mm: self.rough_correlation_mm,
-                seed: self.rough_seed.wrapping_add(i as u64),
-            });
-        }
+        let faults = fault_specs(
+            &self.faults,
+            self.width_mm,
+            self.depth_mm,
+            self.location_deg,
+        )
+        .map_err(CliError::Usage)?;
+        let roughness = roughness_specs(
+            &self.rough,
+            self.rough_rms_um,
+            self.rough_correlation_mm,
+            self.rough_seed,
+        )
+        .map_err(CliError::Usage)?;
         let solver = solver_named(&self.solver).map_err(CliError::Usage)?;
         let structure = structure_named(&self.structure).map_err(CliError::Usage)?;
         Ok(BearingScenario {

@@ -66,8 +66,6 @@ pub struct EkfTrack {
     pub sensors: Vec<String>,
     /// Each estimated parameter: name, final estimate, its standard deviation.
     pub parameters: Vec<(String, f64, f64)>,
-    /// The final time (s).
-    pub final_time_s: f64,
     /// Mean normalised innovation squared (about the measured channels per row when
     /// consistent).
     pub mean_nis: f64,
@@ -81,7 +79,7 @@ impl EkfTrack {
             "schema": "machdiag.ekf/1",
             "samples": self.times.len(),
             "sensors": self.sensors,
-            "final_time_s": self.final_time_s,
+            "final_time_s": self.times.last(),
             "states": self.state_names.iter().zip(&last).map(|(n, v)| json!({"name": n, "estimate": v})).collect::<Vec<_>>(),
             "parameters": self.parameters.iter().map(|(n, v, sd)| json!({
                 "name": n, "estimate": v, "standard_deviation": sd,
@@ -258,7 +256,6 @@ impl EkfStudy {
                     )
                 })
                 .collect(),
-            final_time_s: f.time(),
             mean_nis,
         })
     }
