@@ -70,6 +70,10 @@ def envelope_spectrum(x: ArrayLike, fs: float, band_hz: Optional[Tuple[float, fl
 def kurtogram(x: ArrayLike, fs: float, levels: Optional[int] = None) -> Dict[str, Any]: ...
 def spectral_kurtosis(x: ArrayLike, fs: float, nperseg: int = 256) -> Tuple[FloatArray, FloatArray]: ...
 
+def read_recording(path: Union[str, PathLike], *, format: Optional[str] = None,
+                   column: Optional[str] = None, variable: Optional[str] = None,
+                   channel: int = 0) -> Tuple[FloatArray, Optional[float]]: ...
+
 def simulate_bearing(bearing: str = "mb-er16k", fault: Union[str, Sequence[str], None] = None, *,
                      width_mm: Optional[float] = None, depth_mm: Optional[float] = None,
                      location_deg: float = 0.0, speed_hz: float = 35.0, load_n: float = 110.0,

@@ -3,9 +3,10 @@
 >>> from machdiag.fleet import diagnose_folder            # doctest: +SKIP
 >>> rows = diagnose_folder("recordings/", fs=12_000, rpm=1797, bearing="skf-6205")
 
-Each recording is a file: ``.npy`` (one-dimensional array), ``.f32`` / ``.f64`` (raw
-little-endian samples), ``.csv`` (the last column) or ``.wav`` (the first channel, its
-own rate). A ``manifest.csv`` in the folder (columns ``name`` and any of ``sampling_hz``,
+Each recording is a file: ``.npy`` (one-dimensional array), or what ``machdiag
+diagnose`` reads (`machdiag.read_recording`): ``.csv`` (the last column, any dialect),
+``.wav`` (the first channel, its own rate), ``.mat`` (the only or the ``*_DE_time``
+variable), ``.f32`` / ``.f64`` (raw little-endian samples). A ``manifest.csv`` in the folder (columns ``name`` and any of ``sampling_hz``,
 ``rpm``, ``bearing``; the CWRU folder's manifest is one) gives each file its own sampling
 rate, speed and bearing; the keyword arguments are the defaults for what it does not say.
 
@@ -24,33 +25,16 @@ import numpy as np
 
 from . import _core
 
-SUFFIXES = (".npy", ".f32", ".f64", ".csv", ".wav")
+SUFFIXES = (".npy", ".f32", ".f64", ".csv", ".wav", ".mat")
 
 
 def read_recording(path):
-    """The samples of one recording (float64 or float32) and the rate it stores, if any."""
+    """The samples of one recording and the rate it stores, if any: ``.npy`` by NumPy, the
+    other formats as the command line reads them (`machdiag.read_recording`)."""
     path = pathlib.Path(path)
-    s = path.suffix.lower()
-    if s == ".npy":
+    if path.suffix.lower() == ".npy":
         return np.load(path), None
-    if s == ".f32":
-        return np.fromfile(path, dtype="<f4"), None
-    if s == ".f64":
-        return np.fromfile(path, dtype="<f8"), None
-    if s == ".csv":
-        data = np.genfromtxt(path, delimiter=",", skip_header=0)
-        if np.isnan(data).ravel()[: data.shape[-1] if data.ndim > 1 else 1].all():
-            data = data[1:]  # a header row
-        return (data[:, -1] if data.ndim > 1 else data), None
-    if s == ".wav":
-        import wave
-
-        with wave.open(str(path)) as w:
-            if w.getsampwidth() != 2:
-                raise ValueError(f"{path.name}: only 16-bit PCM WAV is read here")
-            raw = np.frombuffer(w.readframes(w.getnframes()), dtype="<i2")
-            return raw[:: w.getnchannels()].astype(np.float64) / 32768.0, float(w.getframerate())
-    raise ValueError(f"{path.name}: unknown format (one of {', '.join(SUFFIXES)})")
+    return _core.read_recording(path)
 
 
 def read_manifest(folder):

@@ -3,7 +3,7 @@
 use numpy::{
     PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 
 /// A signal as the Rust code reads it: the caller's float64 buffer, or a converted copy.
@@ -115,4 +115,16 @@ pub fn input_layout(x: &Bound<'_, PyAny>) -> PyResult<&'static str> {
 /// A `ValueError` carrying a library error's message (what the CLI prints after `error: `).
 pub fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// A JSON document as Python objects (dicts, lists, floats), by the standard library's
+/// `json.loads`: the same objects a Python user gets from the command line's `--json`.
+pub fn to_python<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Issues `message` as a `UserWarning` (an error if the caller turned warnings into errors).
+pub fn user_warning(py: Python<'_>, message: &str) -> PyResult<()> {
+    let message = std::ffi::CString::new(message).unwrap_or_default();
+    PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)
 }

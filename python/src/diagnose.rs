@@ -5,13 +5,14 @@ use std::sync::OnceLock;
 
 use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
+use machdiag::featureplot::FeatureError;
 use machdiag::figures::fused_figure;
 use machdiag::report::{figure_title, fused_json, no_signal_json};
-use pyo3::exceptions::{PyUserWarning, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::arrays::{signal, value_error};
+use crate::arrays::{signal, to_python, user_warning, value_error};
 use crate::bearing;
 
 /// The result of `diagnose`: the verdict, each fault's margin and the evidence behind them.
@@ -24,30 +25,40 @@ pub struct Diagnosis {
     /// The `--json` document, built on first use (the verdict does not need it).
     json: OnceLock<String>,
     source: String,
-    pipeline: Option<BearingDiagnosis>,
     verdict: String,
     margin: Option<f64>,
     indicators: Vec<(String, f64)>,
     warnings: Vec<String>,
-    samples: Vec<f64>,
     fs: f64,
-    report: Option<DiagnosisReport>,
-    title: String,
+    /// What the figure and the document are built from; `None` for a constant record and
+    /// for an unpickled result (whose document came with it).
+    analysis: Option<Analysis>,
+}
+
+/// The record, the pipeline's settings and its report.
+struct Analysis {
+    samples: Vec<f64>,
+    pipeline: BearingDiagnosis,
+    report: DiagnosisReport,
 }
 
 impl Diagnosis {
     /// The `--json` document as text (schema 2), built once.
     fn json_text(&self) -> &str {
-        self.json
-            .get_or_init(|| match (&self.pipeline, &self.report) {
-                (Some(pipeline), Some(report)) => {
-                    let mut v =
-                        fused_json(&self.source, self.samples.len(), self.fs, pipeline, report);
-                    v["warnings"] = self.warnings.iter().cloned().collect();
-                    v.to_string()
-                }
-                _ => String::new(),
-            })
+        self.json.get_or_init(|| match &self.analysis {
+            Some(a) => {
+                let mut v = fused_json(
+                    &self.source,
+                    a.samples.len(),
+                    self.fs,
+                    &a.pipeline,
+                    &a.report,
+                );
+                v["warnings"] = self.warnings.iter().cloned().collect();
+                v.to_string()
+            }
+            None => String::new(),
+        })
     }
 }
 
@@ -108,8 +119,7 @@ impl Diagnosis {
 
     /// The whole result as the command line's `--json` prints it (a new dict each call).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        py.import("json")?
-            .call_method1("loads", (self.json_text(),))
+        to_python(py, self.json_text())
     }
 
     /// The same as a JSON string.
@@ -123,7 +133,7 @@ impl Diagnosis {
     /// axis (e.g. "g", "m/s²").
     #[pyo3(signature = (path, unit = None))]
     fn plot(&self, py: Python<'_>, path: PathBuf, unit: Option<String>) -> PyResult<()> {
-        let Some(report) = &self.report else {
+        let Some(a) = &self.analysis else {
             return Err(PyValueError::new_err(if self.verdict == "no_signal" {
                 "no figure for a constant record (verdict no_signal)"
             } else {
@@ -140,7 +150,8 @@ impl Diagnosis {
             )));
         }
         let unit = unit.unwrap_or_else(|| "input units".into());
-        py.detach(|| fused_figure(&path, &self.title, &self.samples, self.fs, report, &unit))
+        let title = figure_title(&self.source, &a.pipeline, self.fs);
+        py.detach(|| fused_figure(&path, &title, &a.samples, self.fs, &a.report, &unit))
             .map_err(value_error)
     }
 
@@ -235,24 +246,19 @@ pub fn diagnose(
     let samples = x.as_slice();
     let source = source.unwrap_or_else(|| "array".into());
     if !(fs > 0.0 && fs.is_finite()) {
-        return Err(value_error(format!(
-            "sampling rate must be positive and finite, got {fs} Hz"
-        )));
+        return Err(value_error(FeatureError::InvalidSamplingRate { fs }));
     }
     if let Some(dead) = BearingDiagnosis::no_signal(samples) {
         let json =
             OnceLock::from(no_signal_json(&source, samples.len(), fs, dead.mean).to_string());
         return Ok(Diagnosis {
             json,
-            pipeline: None,
             verdict: "no_signal".into(),
             margin: None,
             indicators: Vec::new(),
             warnings: Vec::new(),
-            samples: Vec::new(),
             fs,
-            report: None,
-            title: source.clone(),
+            analysis: None,
             source,
         });
     }
@@ -268,10 +274,8 @@ pub fn diagnose(
         })
         .map_err(value_error)?;
     for w in &warnings {
-        let message = std::ffi::CString::new(w.as_str()).unwrap_or_default();
-        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+        user_warning(py, w)?;
     }
-    let title = figure_title(&source, &pipeline, fs);
     let d = &report.decision;
     Ok(Diagnosis {
         json: OnceLock::new(),
@@ -283,12 +287,13 @@ pub fn diagnose(
             .map(|f| (f.kind.name().to_string(), f.margin))
             .collect(),
         warnings,
-        samples: samples.to_vec(),
         fs,
-        report: Some(report),
-        title,
         source,
-        pipeline: Some(pipeline),
+        analysis: Some(Analysis {
+            samples: samples.to_vec(),
+            pipeline,
+            report,
+        }),
     })
 }
 
@@ -327,7 +332,7 @@ pub fn _time_pipeline(
         }
         Ok(best)
     })
-    .map_err(|e: machdiag::featureplot::FeatureError| value_error(e))
+    .map_err(|e: FeatureError| value_error(e))
 }
 
 /// Rebuilds a `Diagnosis` from its `--json` document (what pickling keeps): verdict,
@@ -357,12 +362,9 @@ pub fn _diagnosis_from_json(json: String) -> PyResult<Diagnosis> {
         margin: v["margin"].as_f64(),
         indicators,
         warnings,
-        samples: Vec::new(),
         fs: v["sampling_hz"].as_f64().unwrap_or(f64::NAN),
-        report: None,
-        title: text("source"),
+        analysis: None,
         source: text("source"),
-        pipeline: None,
         json: OnceLock::from(json),
     })
 }

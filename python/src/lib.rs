@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod bearing;
 mod diagnose;
+mod files;
 mod models;
 mod signal;
 
@@ -34,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(diagnose::diagnose, m)?)?;
     m.add_function(wrap_pyfunction!(diagnose::_time_pipeline, m)?)?;
     m.add_function(wrap_pyfunction!(diagnose::_diagnosis_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(files::read_recording, m)?)?;
     m.add_function(wrap_pyfunction!(models::simulate_bearing, m)?)?;
     m.add_function(wrap_pyfunction!(models::motor_startup, m)?)?;
     m.add_function(wrap_pyfunction!(models::motor_parameters, m)?)?;

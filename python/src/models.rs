@@ -4,15 +4,15 @@ use machdiag::bearing::SimulationOptions;
 use machdiag::core::System;
 use machdiag::motor_study::{startup, EkfStudy, ObservabilityStudy};
 use machdiag::simulation::{
-    fault_site_named, solver_named, structure_named, BearingScenario, FaultSpec, RoughnessSpec,
+    fault_specs, roughness_specs, solver_named, structure_named, BearingScenario,
     DEFAULT_SENSOR_NOISE_M_S2,
 };
 use numpy::PyArray1;
-use pyo3::exceptions::{PyTypeError, PyUserWarning};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::arrays::{signal, value_error};
+use crate::arrays::{signal, to_python, user_warning, value_error};
 
 /// `fault=` / `rough=`: None, one name, or a list of names.
 fn names(v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vec<String>> {
@@ -65,29 +65,15 @@ pub fn simulate_bearing<'py>(
     rtol: f64,
     atol_scale: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut faults = Vec::new();
-    for name in names(fault, "fault")? {
-        if name.eq_ignore_ascii_case("none") {
-            continue;
-        }
-        let site = fault_site_named(&name, "fault").map_err(value_error)?;
-        let (w, d) = site.default_size_mm();
-        faults.push(FaultSpec {
-            site,
-            width_mm: width_mm.unwrap_or(w),
-            depth_mm: depth_mm.unwrap_or(d),
-            location_deg,
-        });
-    }
-    let mut roughness = Vec::new();
-    for (i, name) in names(rough, "rough")?.iter().enumerate() {
-        roughness.push(RoughnessSpec {
-            site: fault_site_named(name, "rough surface").map_err(value_error)?,
-            rms_um: rough_rms_um,
-            correlation_length_mm: rough_correlation_mm,
-            seed: rough_seed.wrapping_add(i as u64),
-        });
-    }
+    let faults = fault_specs(&names(fault, "fault")?, width_mm, depth_mm, location_deg)
+        .map_err(value_error)?;
+    let roughness = roughness_specs(
+        &names(rough, "rough")?,
+        rough_rms_um,
+        rough_correlation_mm,
+        rough_seed,
+    )
+    .map_err(value_error)?;
     let scenario = BearingScenario {
         bearing: bearing.to_string(),
         faults,
@@ -109,8 +95,7 @@ pub fn simulate_bearing<'py>(
         },
     };
     for w in scenario.aliasing_warnings() {
-        let message = std::ffi::CString::new(format!("{w} (fs={fs})")).unwrap_or_default();
-        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+        user_warning(py, &format!("{w} (fs={fs})"))?;
     }
     let run = py.detach(|| scenario.run(&mut ())).map_err(value_error)?;
     let meta = scenario.metadata(&run);
@@ -123,11 +108,7 @@ pub fn simulate_bearing<'py>(
         }
     }
     out.set_item("fs", fs)?;
-    out.set_item(
-        "metadata",
-        py.import("json")?
-            .call_method1("loads", (meta.to_string(),))?,
-    )?;
+    out.set_item("metadata", to_python(py, &meta.to_string())?)?;
     Ok(out)
 }
 
@@ -205,8 +186,7 @@ pub fn observability<'py>(
         scaled,
     };
     let report = py.detach(|| study.run()).map_err(value_error)?;
-    py.import("json")?
-        .call_method1("loads", (report.to_json().to_string(),))
+    to_python(py, &report.to_json().to_string())
 }
 
 /// Tracks the Table 8 motor's states and the parameters `params` (of the lumped rotor's
@@ -273,10 +253,6 @@ pub fn ekf_track<'py>(
     }
     out.set_item("parameters", params)?;
     out.set_item("mean_nis", track.mean_nis)?;
-    out.set_item(
-        "summary",
-        py.import("json")?
-            .call_method1("loads", (track.summary_json().to_string(),))?,
-    )?;
+    out.set_item("summary", to_python(py, &track.summary_json().to_string())?)?;
     Ok(out)
 }

@@ -78,3 +78,26 @@ def test_lists_and_integers_are_converted():
 def test_bad_arrays(bad, error, message):
     with pytest.raises(error, match=message):
         machdiag.welch(bad, FS)
+
+
+def test_read_recording_as_the_command_line(tmp_path):
+    x = np.random.default_rng(6).standard_normal(50)
+    # a semicolon-separated CSV with decimal commas and a header (docs/CLI.md's dialects)
+    rows = ["t;accel"] + [f"{k / 1000:.3f};{v:.6f}".replace(".", ",") for k, v in enumerate(x)]
+    (tmp_path / "rec.csv").write_text("\n".join(rows) + "\n")
+    y, fs = machdiag.read_recording(tmp_path / "rec.csv", column="accel")
+    assert fs is None
+    np.testing.assert_allclose(y, np.round(x, 6), rtol=0, atol=1e-12)
+    x.astype("<f4").tofile(tmp_path / "rec.f32")
+    z, _ = machdiag.read_recording(str(tmp_path / "rec.f32"))
+    np.testing.assert_array_equal(z, x.astype(np.float32).astype(np.float64))
+    raw = tmp_path / "rec.bin"
+    x.astype("<f8").tofile(raw)
+    w, _ = machdiag.read_recording(raw, format="f64")
+    np.testing.assert_array_equal(w, x)
+    with pytest.raises(ValueError, match="rec.bin"):
+        machdiag.read_recording(raw)
+    with pytest.raises(ValueError, match="unknown format 'xls'"):
+        machdiag.read_recording(raw, format="xls")
+    with pytest.raises(ValueError, match="missing.csv"):
+        machdiag.read_recording(tmp_path / "missing.csv")
