@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 use crate::arrays::value_error;
 
 /// The catalog's names (as `machdiag diagnose --bearing` takes them).
-pub const CATALOG: [&str; 3] = ["mb-er16k", "skf-6205", "skf-6203"];
+const CATALOG: [&str; 3] = BearingKinematics::CATALOG;
 
 /// A rolling-element bearing's geometry (the part that fixes its fault frequencies).
 ///

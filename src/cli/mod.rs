@@ -149,11 +149,15 @@ impl BearingArgs {
             (None, None, None) => match &self.bearing {
                 None => default.ok_or_else(|| {
                     CliError::Usage(format!(
-                        "which bearing? give --bearing NAME ({CATALOG}) or its geometry with --balls, --ball-diameter-mm, --pitch-diameter-mm [--contact-angle-deg]"
+                        "which bearing? give --bearing NAME ({}) or its geometry with --balls, --ball-diameter-mm, --pitch-diameter-mm [--contact-angle-deg]",
+                        BearingKinematics::CATALOG.join(", ")
                     ))
                 }),
                 Some(name) => BearingKinematics::by_name(name).ok_or_else(|| {
-                    CliError::Usage(format!("unknown bearing '{name}' ({CATALOG})"))
+                    CliError::Usage(format!(
+                        "unknown bearing '{name}' ({})",
+                        BearingKinematics::CATALOG.join(", ")
+                    ))
                 }),
             },
             _ => Err(CliError::Usage(
@@ -163,9 +167,6 @@ impl BearingArgs {
         }
     }
 }
-
-/// The catalog's names, for error messages.
-const CATALOG: &str = "mb-er16k, skf-6205, skf-6203";
 
 /// The names of a comma-separated option (`--sensors i1,i2`), trimmed, blanks dropped.
 pub fn comma_list(s: &str) -> Vec<String> {

@@ -131,6 +131,9 @@ impl BearingKinematics {
         }
     }
 
+    /// The catalog's names, in the spelling [`BearingKinematics::by_name`] documents.
+    pub const CATALOG: [&'static str; 3] = ["mb-er16k", "skf-6205", "skf-6203"];
+
     /// A catalog bearing by name: `mb-er16k`, `skf-6205`, `skf-6203` (case and `_`/`-`
     /// insensitive).
     pub fn by_name(name: &str) -> Option<Self> {
