@@ -1,17 +1,26 @@
-//! The feature-plot diagnosis on every recording of the CWRU subset in `../shared/data/cwru/`
-//! (or `$MACHDIAG_CWRU_DIR`), beside the squared-envelope-spectrum and Welch-PSD methods on
-//! the same regions with the same indicator: a verdict per record and a confusion table per
-//! method. The faulty bearing is the drive-end SKF 6205 in every record, so its geometry is
-//! used for the fan-end channels too. The 48 kHz normal record is decimated to 12 kHz with
-//! the anti-alias filter before it is compared with the 12 kHz fault records.
+//! The fused diagnosis on every recording of the CWRU subset in `../shared/data/cwru/` (or
+//! `$MACHDIAG_CWRU_DIR`), beside each of its methods alone, the dissertation's feature plot
+//! (plain and residual), the kurtosis-band envelope and Welch-PSD methods and the textbook
+//! squared-envelope comparator (`featureplot::methods::textbook`, thresholds from the healthy
+//! record of the same channel): a verdict per record and a confusion table per method. The
+//! faulty bearing is the drive-end SKF 6205 in every record, so its geometry is used for the
+//! fan-end channels too. The 48 kHz normal record is decimated to 12 kHz with the anti-alias
+//! filter before it is compared with the 12 kHz fault records.
 //!
-//! `cargo run --release --example cwru_evaluation [-- --out DIR --quick]` (`--quick`: the
-//! first second of each drive-end record only).
+//! With `--seconds S` the records are cut to their first S seconds, the healthy-record
+//! calibrations use pieces of S seconds, and a last table shows how many held-out healthy
+//! pieces each calibration flags (thresholds from the even pieces, the odd ones diagnosed);
+//! the column "fused, thresholds from the healthy record" is the fused decision at the
+//! textbook method's operating point (a diagnostic, not an option of `diagnose`).
+//!
+//! `cargo run --release --example cwru_evaluation [-- --out DIR --quick --seconds S]`
+//! (`--quick`: the first second of each drive-end record only).
 
 use std::collections::BTreeMap;
 
 use machdiag::example_support::{cwru_record_samples, cwru_subset, print_table, ExampleOptions};
-use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed};
+use machdiag::featureplot::methods::textbook::{TextbookEnvelope, TextbookThresholds};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, Thresholds};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{
     Baseline, BearingAnalysis, BearingKinematics, Diagnosis, FaultKind, Indicator, SpectralMethod,
@@ -45,6 +54,8 @@ fn evaluate(
     fs: f64,
     baseline: &[f64],
     residual_samples: &[f64],
+    textbook: &TextbookThresholds,
+    healthy_thresholds: &Thresholds,
 ) -> Result<Vec<(String, Diagnosis)>, String> {
     let analysis = BearingAnalysis::new(BearingKinematics::skf_6205(), record.rpm / 60.0)
         .map_err(|e| e.to_string())?;
@@ -54,6 +65,21 @@ fn evaluate(
     )
     .run(samples, fs)
     .map_err(|e| e.to_string())?;
+    let mut on_healthy = BearingDiagnosis::new(
+        BearingKinematics::skf_6205(),
+        ShaftSpeed::nominal(record.rpm / 60.0),
+    );
+    on_healthy.thresholds = *healthy_thresholds;
+    let on_healthy = on_healthy.run(samples, fs).map_err(|e| e.to_string())?;
+    let fused_on_healthy = as_diagnosis(
+        on_healthy.decision.verdict,
+        &on_healthy
+            .decision
+            .faults
+            .iter()
+            .map(|f| (f.kind, f.margin, f.reported))
+            .collect::<Vec<_>>(),
+    );
     let fused = as_diagnosis(
         report.decision.verdict,
         &report
@@ -103,6 +129,18 @@ fn evaluate(
         )
         .map_err(|e| e.to_string())?
         .diagnosis;
+    let lines = TextbookEnvelope::new(BearingKinematics::skf_6205())
+        .indicators(samples, fs, record.rpm / 60.0)
+        .map_err(|e| e.to_string())?;
+    let (verdict, margins) = textbook.verdict(&lines);
+    let textbook = as_diagnosis(
+        verdict,
+        &[
+            (FaultKind::InnerRace, margins[0], false),
+            (FaultKind::OuterRace, margins[1], false),
+            (FaultKind::Ball, margins[2], false),
+        ],
+    );
     Ok(vec![
         ("fused".into(), fused),
         ("envelope_whitened".into(), alone(Method::EnvelopeWhitened)),
@@ -111,6 +149,8 @@ fn evaluate(
         ("envelope".into(), ses),
         ("welch_psd".into(), psd),
         ("feature_plot_residual".into(), residual),
+        ("textbook_envelope".into(), textbook),
+        ("fused_healthy_thresholds".into(), fused_on_healthy),
     ])
 }
 
@@ -143,6 +183,48 @@ fn as_diagnosis(verdict: Verdict, margins: &[(FaultKind, f64, bool)]) -> Diagnos
     }
 }
 
+/// The textbook method's thresholds from healthy pieces at 12 kHz (the largest indicator).
+fn calibrate_textbook(pieces: &[Vec<f64>], shaft_hz: f64) -> TextbookThresholds {
+    let pieces: Vec<&[f64]> = pieces.iter().map(Vec::as_slice).collect();
+    TextbookEnvelope::new(BearingKinematics::skf_6205())
+        .calibrate(&pieces, 12_000.0, shaft_hz)
+        .expect("the healthy record calibrates")
+}
+
+/// A diagnostic of the operating point: the fused decision with every method's threshold
+/// set, like the textbook method's, just above the largest score of the healthy pieces (at
+/// least 1 bit, 0.1 for the feature plot, so that a threshold stays positive).
+fn calibrate_fused(pieces: &[Vec<f64>], shaft_hz: f64) -> Thresholds {
+    let mut t = Thresholds {
+        envelope_whitened: [1.0; 3],
+        envelope_bands: [1.0; 3],
+        feature_plot: 0.1,
+    };
+    for piece in pieces {
+        let report =
+            BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz))
+                .run(piece, 12_000.0)
+                .expect("the healthy record is diagnosed");
+        for ev in &report.methods {
+            for (i, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
+                .into_iter()
+                .enumerate()
+            {
+                // Just above: the decision detects at a margin ≥ 1, the textbook above 1.
+                let score = ev.fault(kind).map_or(0.0, |f| f.score) * (1.0 + 1e-9);
+                match ev.method {
+                    Method::EnvelopeWhitened => {
+                        t.envelope_whitened[i] = t.envelope_whitened[i].max(score)
+                    }
+                    Method::EnvelopeBands => t.envelope_bands[i] = t.envelope_bands[i].max(score),
+                    Method::FeaturePlot => t.feature_plot = t.feature_plot.max(score),
+                }
+            }
+        }
+    }
+    t
+}
+
 fn main() {
     let opts = ExampleOptions::from_args();
     let (dir, manifest) = cwru_subset(opts.quick);
@@ -164,6 +246,77 @@ fn main() {
             .unwrap_or_default()
     };
     let baselines = [baseline_of(false), baseline_of(true)];
+    // The textbook method's thresholds: per channel, the largest indicator of the healthy
+    // record in pieces as long as the records diagnosed (the whole record at full length).
+    let healthy_rpm = manifest
+        .iter()
+        .find(|r| r.fault == "normal")
+        .map_or(1797.0, |r| r.rpm);
+    let pieces_of = |healthy: &[f64]| -> Vec<Vec<f64>> {
+        let piece = opts
+            .seconds
+            .or(opts.quick.then_some(1.0))
+            .map_or(healthy.len(), |s| ((s * 12_000.0) as usize).max(256));
+        healthy
+            .chunks_exact(piece.min(healthy.len()))
+            .map(<[f64]>::to_vec)
+            .collect()
+    };
+    let shaft_hz = healthy_rpm / 60.0;
+    let textbook_thresholds: Vec<TextbookThresholds> = baselines
+        .iter()
+        .map(|healthy| calibrate_textbook(&pieces_of(healthy), shaft_hz))
+        .collect();
+    let healthy_thresholds: Vec<Thresholds> = baselines
+        .iter()
+        .map(|healthy| calibrate_fused(&pieces_of(healthy), shaft_hz))
+        .collect();
+    // What those calibrations cost on healthy data they did not see: thresholds from the
+    // even pieces of each healthy record, the odd pieces diagnosed.
+    let mut held_out = Vec::new();
+    for (channel, healthy) in ["drive end", "fan end"].iter().zip(&baselines) {
+        let pieces = pieces_of(healthy);
+        if pieces.len() < 4 {
+            continue;
+        }
+        let (even, odd): (Vec<_>, Vec<_>) = pieces
+            .into_iter()
+            .enumerate()
+            .partition(|(i, _)| i % 2 == 0);
+        let even: Vec<Vec<f64>> = even.into_iter().map(|p| p.1).collect();
+        let odd: Vec<Vec<f64>> = odd.into_iter().map(|p| p.1).collect();
+        let textbook = calibrate_textbook(&even, shaft_hz);
+        let fused = calibrate_fused(&even, shaft_hz);
+        let (mut flagged_textbook, mut flagged_fused, mut flagged_default) = (0, 0, 0);
+        for piece in &odd {
+            let lines = TextbookEnvelope::new(BearingKinematics::skf_6205())
+                .indicators(piece, 12_000.0, shaft_hz)
+                .expect("a healthy piece");
+            flagged_textbook += (textbook.verdict(&lines).0 != Verdict::Healthy) as usize;
+            let mut pipeline =
+                BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz));
+            flagged_default += (pipeline
+                .run(piece, 12_000.0)
+                .expect("a healthy piece")
+                .decision
+                .verdict
+                != Verdict::Healthy) as usize;
+            pipeline.thresholds = fused;
+            flagged_fused += (pipeline
+                .run(piece, 12_000.0)
+                .expect("a healthy piece")
+                .decision
+                .verdict
+                != Verdict::Healthy) as usize;
+        }
+        held_out.push(vec![
+            channel.to_string(),
+            odd.len().to_string(),
+            flagged_textbook.to_string(),
+            flagged_fused.to_string(),
+            flagged_default.to_string(),
+        ]);
+    }
     let mut rows = Vec::new();
     for record in manifest.iter().filter(|r| !(opts.quick && r.fan_end)) {
         let (mut samples, fs) = load(record);
@@ -181,7 +334,15 @@ fn main() {
         } else {
             (baselines[record.fan_end as usize].clone(), samples.clone())
         };
-        match evaluate(record, &samples, fs, &baseline, &residual_samples) {
+        match evaluate(
+            record,
+            &samples,
+            fs,
+            &baseline,
+            &residual_samples,
+            &textbook_thresholds[record.fan_end as usize],
+            &healthy_thresholds[record.fan_end as usize],
+        ) {
             Ok(results) => rows.push(Row {
                 record: record.clone(),
                 results,
@@ -198,6 +359,8 @@ fn main() {
         "envelope",
         "welch_psd",
         "feature_plot_residual",
+        "textbook_envelope",
+        "fused_healthy_thresholds",
     ];
     let mut table = Vec::new();
     let mut records_json = Vec::new();
@@ -237,6 +400,8 @@ fn main() {
             "envelope (I/O/B)",
             "Welch PSD (I/O/B)",
             "residual feature plot (I/O/B)",
+            "textbook envelope (margins I/O/B)",
+            "fused, thresholds from the healthy record (I/O/B)",
         ],
         &table,
     );
@@ -281,6 +446,22 @@ fn main() {
         correct_counts.push(correct as f64);
     }
 
+    if !held_out.is_empty() {
+        println!(
+            "\nHealthy pieces flagged (thresholds from the even pieces of the healthy record, the odd pieces diagnosed):"
+        );
+        print_table(
+            &[
+                "channel",
+                "pieces",
+                "textbook envelope",
+                "fused, healthy thresholds",
+                "fused (default)",
+            ],
+            &held_out,
+        );
+    }
+
     // Figure: feature-plot indicators per drive-end record.
     let de: Vec<&Row> = rows.iter().filter(|r| !r.record.fan_end).collect();
     let fp_ind = |k: &str| -> Vec<f64> {
@@ -318,7 +499,9 @@ fn main() {
     });
     let json = opts.write_json(
         "cwru_evaluation.json",
-        &json!({"quick": opts.quick, "records": records_json, "confusion": confusion_json}),
+        &json!({"quick": opts.quick, "seconds": opts.seconds, "records": records_json, "confusion": confusion_json,
+            "healthy_held_out": held_out.iter().map(|r| json!({"channel": r[0], "pieces": r[1].parse::<usize>().unwrap_or(0),
+                "flagged": {"textbook_envelope": r[2].parse::<usize>().unwrap_or(0), "fused_healthy_thresholds": r[3].parse::<usize>().unwrap_or(0), "fused": r[4].parse::<usize>().unwrap_or(0)}})).collect::<Vec<_>>()}),
     );
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -15,8 +15,17 @@ and pipeline/decision.rs, not from the Rust code:
 
 The feature plot (the Rust pipeline's third voice) is not part of the peer.
 
+Also the comparator, the textbook squared-envelope method (featureplot::methods::textbook,
+written here from its module documentation): the raw signal band-passed to 2-8 kHz by FFT
+(raised-cosine edges 5 % of the band), |analytic|^2 less its mean, |FFT|/N up to 3 x the
+highest fault frequency; per fault the largest line within the first harmonic +-(2 % + 2 %
+slip) over the median of the spectrum's bins 1.. ; thresholds the largest indicator of the
+healthy record of the same channel in pieces as long as the records; verdict the largest
+indicator / threshold above 1.
+
 Run:
   python3 benches/peers/diagnose_peer.py --cwru DIR     # verdict per record of the subset
+  python3 benches/peers/diagnose_peer.py --textbook DIR [--seconds S]  # the comparator
   python3 benches/peers/diagnose_peer.py --bench        # timing on 10 s of noise at 12 and 48 kHz
 """
 import argparse
@@ -315,6 +324,70 @@ def cwru(folder):
     print(f"peer: {right}/{len(rows)} verdicts match the label")
 
 
+TEXTBOOK_BAND = (2000.0, 8000.0)
+
+
+def textbook_indicators(x, fs, shaft_hz, g):
+    n = len(x)
+    nyq = fs / 2
+    lo, hi = TEXTBOOK_BAND[0], min(TEXTBOOK_BAND[1], nyq)
+    X = np.fft.fft(x)
+    f = np.fft.fftfreq(n, 1.0 / fs)
+    gain = np.zeros(n)
+    pos = (np.arange(n) > 0) & (np.arange(n) < (n + 1) // 2)
+    gain[pos] = 2.0 * raised_cosine_gain(f[pos], lo, hi)
+    if n % 2 == 0:
+        gain[n // 2] = raised_cosine_gain(np.array([nyq]), lo, hi)[0]
+    a = np.fft.ifft(X * gain)
+    e = a.real * a.real + a.imag * a.imag
+    e -= e.mean()
+    expected = np.array([g["bpfi"], g["bpfo"], g["ball"]]) * shaft_hz
+    bins = min(int(np.floor(3 * expected.max() * n / fs)) + 1, n // 2 + 1)
+    E = np.abs(np.fft.fft(e))[:bins] / n
+    floor = np.median(E[1:])
+    df = fs / n
+    w = SPEED_UNCERTAINTY + SLIP
+    out = []
+    for fk in expected:
+        a_ = max(int(np.floor(fk * (1 - w) / df)), 1)
+        b_ = min(int(np.ceil(fk * (1 + w) / df)), bins - 1)
+        out.append(E[a_: max(b_, a_) + 1].max() / floor)
+    return np.array(out)
+
+
+def textbook(folder, seconds):
+    rows = list(csv.DictReader(open(os.path.join(folder, "manifest.csv"))))
+
+    def load(r):
+        x = np.fromfile(os.path.join(folder, r["name"] + ".f32"), dtype="<f4").astype(float)
+        fs = float(r["sampling_hz"])
+        if fs == 48000:
+            x, fs = decimate4(x), 12000.0
+        return x, fs
+
+    thresholds = {}
+    for r in rows:
+        if r["fault"] == "normal":
+            x, fs = load(r)
+            piece = len(x) if seconds is None else max(int(seconds * fs), 256)
+            pieces = [x[i:i + piece] for i in range(0, len(x) - piece + 1, piece)]
+            thresholds[r["name"].endswith("_fe")] = np.max(
+                [textbook_indicators(p, fs, float(r["rpm"]) / 60, SKF6205) for p in pieces], axis=0)
+    right = 0
+    names = ["inner_race", "outer_race", "ball"]
+    for r in rows:
+        x, fs = load(r)
+        if seconds is not None:
+            x = x[: max(int(seconds * fs), 256)]
+        m = textbook_indicators(x, fs, float(r["rpm"]) / 60, SKF6205) / thresholds[r["name"].endswith("_fe")]
+        verdict = names[int(np.argmax(m))] if m.max() > 1.0 else "healthy"
+        label = {"normal": "healthy", "inner": "inner_race", "outer": "outer_race", "ball": "ball"}[r["fault"]]
+        right += verdict == label
+        print(f"{r['name']:34s} {label:11s} {verdict:11s} " +
+              " ".join(f"{k}:{v:.9f}" for k, v in zip(names, m)), flush=True)
+    print(f"textbook peer: {right}/{len(rows)} verdicts match the label")
+
+
 def bench(repeat):
     for fs in (12_000.0, 48_000.0):
         n = int(10 * fs)
@@ -333,12 +406,16 @@ if __name__ == "__main__":
     p = argparse.ArgumentParser()
     p.add_argument("--cwru")
     p.add_argument("--bench", action="store_true")
+    p.add_argument("--textbook")
+    p.add_argument("--seconds", type=float)
     p.add_argument("--repeat", type=int, default=3)
     a = p.parse_args()
     if a.cwru:
         cwru(a.cwru)
+    if a.textbook:
+        textbook(a.textbook, a.seconds)
     if a.bench:
         bench(a.repeat)
-    if not (a.cwru or a.bench):
+    if not (a.cwru or a.bench or a.textbook):
         p.print_help()
         sys.exit(2)

@@ -2,13 +2,15 @@
 //! own: the fast kurtogram and spectral kurtosis ([`kurtogram`](mod@kurtogram)), the squared envelope
 //! spectrum with fault-line evidence ([`envelope`]), the demodulation band chosen by that
 //! evidence ([`bands`]) and the shaft-speed refinement
-//! ([`speed`]). The feature plot ([`crate::feature_plot`](mod@crate::feature_plot), [`crate::analysis`]) is the
+//! ([`speed`]); beside them, the comparator they are measured against, the textbook
+//! squared-envelope method ([`textbook`]). The feature plot ([`crate::feature_plot`](mod@crate::feature_plot), [`crate::analysis`]) is the
 //! fourth method.
 
 pub mod bands;
 pub mod envelope;
 pub mod kurtogram;
 pub mod speed;
+pub mod textbook;
 
 pub use bands::{search_bands, search_bands_with, tree_bands, BandSearch, DemodulationBand};
 pub use envelope::{
@@ -17,3 +19,4 @@ pub use envelope::{
 };
 pub use kurtogram::{kurtogram, spectral_kurtosis_stft, Kurtogram, KurtogramBand, KurtogramLevel};
 pub use speed::{refine_shaft_speed, refine_shaft_speed_with, SpeedEstimate};
+pub use textbook::{TextbookEnvelope, TextbookLines, TextbookThresholds};
