@@ -351,3 +351,200 @@ impl ExactLinearPart for HousingLinearPart {
         }
     }
 }
+
+/// EXPERIMENT (2026-12-18, reverted): the housing and the loaded balls' slip blocks as one
+/// linear part for Lawson's method: each loaded ball's ∂(ẍ, ÿ, θ̈)/∂(ẋ, ẏ, θ̇) frozen at
+/// every step's start and integrated by its exponential (Padé [7/7]).
+#[derive(Debug, Clone)]
+pub struct SlipHousingLinearPart<'a, T> {
+    housing: HousingLinearPart,
+    model: &'a BearingModel<T>,
+    params: Vec<f64>,
+    blocks: Vec<Option<[[f64; 3]; 3]>>,
+    inverses: Vec<Option<[[f64; 3]; 3]>>,
+    cache: Vec<(f64, Vec<[[f64; 3]; 3]>)>,
+    next: usize,
+}
+
+impl<'a, T: TractionLaw> SlipHousingLinearPart<'a, T> {
+    /// The linear part of `model` with parameters [radial load (N), shaft speed (Hz)].
+    ///
+    /// # Errors
+    ///
+    /// [`CoreError::DimensionMismatch`] or [`CoreError::NonFiniteInput`] for bad parameters.
+    pub fn new(model: &'a BearingModel<T>, params: &[f64]) -> Result<Self, CoreError> {
+        CoreError::check_len("parameters", model.n_params(), params.len())?;
+        CoreError::check_finite("parameters", params)?;
+        let z = model.balls();
+        Ok(Self {
+            housing: HousingLinearPart::new(model),
+            model,
+            params: params.to_vec(),
+            blocks: vec![None; z],
+            inverses: vec![None; z],
+            cache: Vec::with_capacity(4),
+            next: 0,
+        })
+    }
+
+    fn apply_blocks(&self, x: &[f64], f: &mut [f64], sign: f64) {
+        for (k, block) in self.blocks.iter().enumerate() {
+            if let Some(l) = block {
+                let b = BearingModel::<T>::ball_index(k) + 3;
+                let v = [x[b], x[b + 1], x[b + 2]];
+                for i in 0..3 {
+                    f[b + i] += sign * (l[i][0] * v[0] + l[i][1] * v[1] + l[i][2] * v[2]);
+                }
+            }
+        }
+    }
+
+    fn exponentials(&mut self, tau: f64) -> usize {
+        if let Some(i) = self.cache.iter().position(|(t, _)| *t == tau) {
+            return i;
+        }
+        let m: Vec<[[f64; 3]; 3]> = if let Some(i) = self.cache.iter().position(|(t, _)| *t == -tau)
+        {
+            self.cache[i]
+                .1
+                .iter()
+                .map(|e| invert_3x3(e).unwrap_or(IDENTITY))
+                .collect()
+        } else {
+            self.blocks
+                .iter()
+                .map(|b| match b {
+                    Some(l) => expm_3x3(&scaled(l, tau)),
+                    None => IDENTITY,
+                })
+                .collect()
+        };
+        if self.cache.len() < 4 {
+            self.cache.push((tau, m));
+            self.cache.len() - 1
+        } else {
+            let i = self.next;
+            self.cache[i] = (tau, m);
+            self.next = (self.next + 1) % 4;
+            i
+        }
+    }
+}
+
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn scaled(m: &[[f64; 3]; 3], s: f64) -> [[f64; 3]; 3] {
+    m.map(|r| r.map(|v| v * s))
+}
+
+fn mul_3x3(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// e^A of a 3 × 3 matrix: [7/7] Padé with scaling and squaring (Higham 2005, θ₇ = 0.95).
+fn expm_3x3(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    const B: [f64; 8] = [
+        17_297_280.0,
+        8_648_640.0,
+        1_995_840.0,
+        277_200.0,
+        25_200.0,
+        1_512.0,
+        56.0,
+        1.0,
+    ];
+    let norm = (0..3)
+        .map(|j| (0..3).map(|i| a[i][j].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let s = if norm > 0.95 {
+        (norm / 0.95).log2().ceil() as i32
+    } else {
+        0
+    };
+    let a = scaled(a, 0.5f64.powi(s));
+    let a2 = mul_3x3(&a, &a);
+    let a4 = mul_3x3(&a2, &a2);
+    let a6 = mul_3x3(&a4, &a2);
+    let comb = |c: [f64; 4]| -> [[f64; 3]; 3] {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                c[0] * IDENTITY[i][j] + c[1] * a2[i][j] + c[2] * a4[i][j] + c[3] * a6[i][j]
+            })
+        })
+    };
+    let u = mul_3x3(&a, &comb([B[1], B[3], B[5], B[7]]));
+    let v = comb([B[0], B[2], B[4], B[6]]);
+    let p: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| v[i][j] + u[i][j]));
+    let q: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| v[i][j] - u[i][j]));
+    let mut r = mul_3x3(&invert_3x3(&q).unwrap_or(IDENTITY), &p);
+    for _ in 0..s {
+        r = mul_3x3(&r, &r);
+    }
+    r
+}
+
+impl<T: TractionLaw> ExactLinearPart for SlipHousingLinearPart<'_, T> {
+    fn exponential(&mut self, tau: f64, x: &mut [f64]) {
+        self.housing.exponential(tau, x);
+        let i = self.exponentials(tau);
+        for (k, e) in self.cache[i].1.iter().enumerate() {
+            if self.blocks[k].is_none() {
+                continue;
+            }
+            let b = BearingModel::<T>::ball_index(k) + 3;
+            let v = [x[b], x[b + 1], x[b + 2]];
+            for r in 0..3 {
+                x[b + r] = e[r][0] * v[0] + e[r][1] * v[1] + e[r][2] * v[2];
+            }
+        }
+    }
+
+    fn remove_linear(&self, x: &[f64], f: &mut [f64]) {
+        self.housing.remove_linear(x, f);
+        self.apply_blocks(x, f, -1.0);
+    }
+
+    fn support(&self, dimension: usize) -> std::ops::Range<usize> {
+        0..dimension
+    }
+
+    fn equilibrium(&self, n: &[f64], shift: &mut [f64], absorbed: &mut [f64]) {
+        shift.fill(0.0);
+        absorbed.fill(0.0);
+        self.housing.equilibrium(n, shift, absorbed);
+        for (k, inverse) in self.inverses.iter().enumerate() {
+            if let Some(m) = inverse {
+                let b = BearingModel::<T>::ball_index(k) + 3;
+                for i in 0..3 {
+                    shift[b + i] = -(m[i][0] * n[b] + m[i][1] * n[b + 1] + m[i][2] * n[b + 2]);
+                    absorbed[b + i] = n[b + i];
+                }
+            }
+        }
+    }
+
+    fn refreeze(&mut self, _t: f64, x: &[f64], n: &mut [f64]) {
+        self.apply_blocks(x, n, 1.0);
+        let m = self.model;
+        let rings = m.rings(x, &self.params);
+        for k in 0..m.balls() {
+            let b = BearingModel::<T>::ball_index(k);
+            let pos = [x[b], x[b + 1], x[b + 2]];
+            let geometry = m.ball_geometry(k, &rings, pos);
+            let block = (geometry.delta_inner > 0.0 || geometry.delta_outer > 0.0)
+                .then(|| {
+                    m.ball_velocity_jacobian(&rings, &geometry, [x[b + 3], x[b + 4], x[b + 5]])
+                })
+                .filter(|l| l.iter().flatten().all(|v| v.is_finite()));
+            self.blocks[k] = block;
+            self.inverses[k] = if std::env::var_os("NO_SLIP_EQUILIBRIUM").is_some() {
+                None
+            } else {
+                block.as_ref().and_then(invert_3x3)
+            };
+        }
+        self.apply_blocks(x, n, -1.0);
+        self.cache.clear();
+        self.next = 0;
+    }
+}
