@@ -103,7 +103,7 @@ pub use kinematics::FaultFrequencies;
 pub use load_distribution::{radial_load_distribution, solve_with_centrifugal, LoadDistribution};
 pub use roughness::{Roughness, SurfaceProfile};
 pub use simulate::{simulate, Simulation, SimulationOptions, Solver};
-pub use stiff_split::{BearingOde, HousingLinearPart, SlipHousingLinearPart};
+pub use stiff_split::{BearingOde, HousingLinearPart};
 pub use structure::{HousingChain, MachineStructure, RotorExcitation};
 pub use traction::{
     slide_to_roll, BoundaryLubrication, PalmgrenFriction, RegularizedCoulomb, TractionLaw,

@@ -8,7 +8,7 @@ use bondgraph_core::{CoreError, System};
 
 use crate::dynamics::BearingModel;
 use crate::error::BearingError;
-use crate::stiff_split::{BearingOde, HousingLinearPart, SlipHousingLinearPart};
+use crate::stiff_split::{BearingOde, HousingLinearPart};
 use crate::structure::{ChainStepper, MachineStructure};
 use crate::traction::TractionLaw;
 use crate::vectorized_rhs::VectorizedOde;
@@ -37,20 +37,15 @@ pub enum Solver {
     /// tolerances, but third order: at equal accuracy it needs as many steps as DOPRI5
     /// (docs/PERFORMANCE.md).
     Imex,
-    /// EXPERIMENT (2026-12-18, reverted): Lawson SSPRK(4,3) with the loaded balls' slip
-    /// blocks frozen at every step's start and integrated by their exponentials together
-    /// with the housing ([`SlipHousingLinearPart`]).
-    LawsonSlip,
 }
 
 impl Solver {
     /// Every solver, the default first.
-    pub const ALL: [Solver; 5] = [
+    pub const ALL: [Solver; 4] = [
         Solver::LawsonSsprk43,
         Solver::Ssprk43,
         Solver::Dopri5,
         Solver::Imex,
-        Solver::LawsonSlip,
     ];
 
     /// The solver named `name` (as [`Solver::name`] gives it, any case).
@@ -72,7 +67,6 @@ impl Solver {
             Self::LawsonSsprk43 => "lawson-ssprk43",
             Self::Dopri5 => "dopri5",
             Self::Imex => "imex",
-            Self::LawsonSlip => "lawson-slip",
         }
     }
 }
@@ -252,7 +246,7 @@ pub fn simulate<T: TractionLaw, O: Observer>(
                     .with_atol_per_component(atol.clone())?
                     .integrate(&mut ode, from, x, to, grid, &mut both)
             }
-            Solver::Dopri5 | Solver::Ssprk43 | Solver::LawsonSsprk43 | Solver::LawsonSlip => {
+            Solver::Dopri5 | Solver::Ssprk43 | Solver::LawsonSsprk43 => {
                 let mut ode = VectorizedOde::new(model, &p)?;
                 let o = Dopri5Options::default()
                     .with_rtol(options.rtol)?
@@ -264,15 +258,6 @@ pub fn simulate<T: TractionLaw, O: Observer>(
                     Solver::LawsonSsprk43 => Ssprk43::new(o).integrate_lawson(
                         &mut ode,
                         &mut HousingLinearPart::new(model),
-                        from,
-                        x,
-                        to,
-                        grid,
-                        &mut both,
-                    ),
-                    Solver::LawsonSlip => Ssprk43::new(o).integrate_lawson(
-                        &mut ode,
-                        &mut SlipHousingLinearPart::new(model, &p)?,
                         from,
                         x,
                         to,

@@ -65,11 +65,6 @@ pub trait ExactLinearPart {
         shift[r.clone()].fill(0.0);
         absorbed[r].fill(0.0);
     }
-    /// For an L taken from the state (a Jacobian block, say), frozen over each step: called
-    /// at every step's start with the state `x` at time `t` and `n` = f − L x for the L
-    /// in use so far; replaces L by the one for `x` and `n` by f − L x for the new L. The
-    /// default keeps L constant.
-    fn refreeze(&mut self, _t: f64, _x: &[f64], _n: &mut [f64]) {}
 }
 
 /// The vectors of the Lawson form beyond the stages.
@@ -213,7 +208,6 @@ impl Ssprk43 {
         stats.rhs_evaluations += 1;
         linear.remove_linear(x, &mut self.k[0]);
         if !L::IS_ZERO {
-            linear.refreeze(t, x, &mut self.k[0]);
             self.shift_to_equilibrium(linear, x);
         }
         let span = t_end - t_start;
@@ -347,7 +341,6 @@ impl Ssprk43 {
                     // k[0] holds N − (old absorbed forcing): back to N, then the new shift.
                     let r = linear.support(n);
                     add(&mut self.k[0][r.clone()], &self.lawson.absorbed[r]);
-                    linear.refreeze(t_new, x, &mut self.k[0]);
                     self.shift_to_equilibrium(linear, x);
                 }
                 t = t_new;
