@@ -20,7 +20,9 @@ use std::collections::BTreeMap;
 
 use machdiag::example_support::{cwru_record_samples, cwru_subset, print_table, ExampleOptions};
 use machdiag::featureplot::methods::textbook::{TextbookEnvelope, TextbookThresholds};
-use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, Thresholds};
+use machdiag::featureplot::pipeline::{
+    BearingDiagnosis, HealthyCalibration, Method, ShaftSpeed, Thresholds,
+};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{
     Baseline, BearingAnalysis, BearingKinematics, Diagnosis, FaultKind, Indicator, SpectralMethod,
@@ -29,6 +31,9 @@ use machdiag::featureplot::{
 use machdiag::input::CwruRecord;
 use machdiag::plot::{write_svg, BarPlot, Panel};
 use serde_json::json;
+
+/// The false-alarm probability per record of the healthy-record calibration.
+const FALSE_ALARM: f64 = 0.01;
 
 const LABELS: [&str; 4] = ["normal", "inner", "outer", "ball"];
 const VERDICTS: [&str; 5] = ["healthy", "inner_race", "outer_race", "ball", "multiple"];
@@ -56,6 +61,7 @@ fn evaluate(
     residual_samples: &[f64],
     textbook: &TextbookThresholds,
     healthy_thresholds: &Thresholds,
+    calibrated: &Thresholds,
 ) -> Result<Vec<(String, Diagnosis)>, String> {
     let analysis = BearingAnalysis::new(BearingKinematics::skf_6205(), record.rpm / 60.0)
         .map_err(|e| e.to_string())?;
@@ -65,21 +71,26 @@ fn evaluate(
     )
     .run(samples, fs)
     .map_err(|e| e.to_string())?;
-    let mut on_healthy = BearingDiagnosis::new(
-        BearingKinematics::skf_6205(),
-        ShaftSpeed::nominal(record.rpm / 60.0),
-    );
-    on_healthy.thresholds = *healthy_thresholds;
-    let on_healthy = on_healthy.run(samples, fs).map_err(|e| e.to_string())?;
-    let fused_on_healthy = as_diagnosis(
-        on_healthy.decision.verdict,
-        &on_healthy
-            .decision
-            .faults
-            .iter()
-            .map(|f| (f.kind, f.margin, f.reported))
-            .collect::<Vec<_>>(),
-    );
+    let fused_with = |thresholds: &Thresholds| -> Result<Diagnosis, String> {
+        let mut pipeline = BearingDiagnosis::new(
+            BearingKinematics::skf_6205(),
+            ShaftSpeed::nominal(record.rpm / 60.0),
+        );
+        pipeline.thresholds = *thresholds;
+        let d = pipeline
+            .run(samples, fs)
+            .map_err(|e| e.to_string())?
+            .decision;
+        Ok(as_diagnosis(
+            d.verdict,
+            &d.faults
+                .iter()
+                .map(|f| (f.kind, f.margin, f.reported))
+                .collect::<Vec<_>>(),
+        ))
+    };
+    let fused_on_healthy = fused_with(healthy_thresholds)?;
+    let fused_calibrated = fused_with(calibrated)?;
     let fused = as_diagnosis(
         report.decision.verdict,
         &report
@@ -151,6 +162,7 @@ fn evaluate(
         ("feature_plot_residual".into(), residual),
         ("textbook_envelope".into(), textbook),
         ("fused_healthy_thresholds".into(), fused_on_healthy),
+        ("fused_calibrated".into(), fused_calibrated),
     ])
 }
 
@@ -271,6 +283,20 @@ fn main() {
         .iter()
         .map(|healthy| calibrate_fused(&pieces_of(healthy), shaft_hz))
         .collect();
+    // The library's calibration (featureplot::pipeline::calibration), α = 0.01 per record.
+    let calibrate = |healthy: &[f64]| -> HealthyCalibration {
+        let piece = pieces_of(healthy)[0].len();
+        BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz))
+            .calibrate_on_healthy(healthy, 12_000.0, piece, FALSE_ALARM)
+            .expect("the healthy record calibrates")
+    };
+    let calibrated: Vec<HealthyCalibration> = baselines.iter().map(|h| calibrate(h)).collect();
+    for (channel, c) in ["drive end", "fan end"].iter().zip(&calibrated) {
+        println!(
+            "calibrated on the healthy {channel}: {} pieces of {} samples, +{:.2} bits, thresholds {:?}",
+            c.pieces, c.piece_len, c.extra_bits, c.thresholds
+        );
+    }
     // What those calibrations cost on healthy data they did not see: thresholds from the
     // even pieces of each healthy record, the odd pieces diagnosed.
     let mut held_out = Vec::new();
@@ -287,7 +313,9 @@ fn main() {
         let odd: Vec<Vec<f64>> = odd.into_iter().map(|p| p.1).collect();
         let textbook = calibrate_textbook(&even, shaft_hz);
         let fused = calibrate_fused(&even, shaft_hz);
-        let (mut flagged_textbook, mut flagged_fused, mut flagged_default) = (0, 0, 0);
+        let library = calibrate(&even.concat()).thresholds;
+        let (mut flagged_textbook, mut flagged_fused, mut flagged_default, mut flagged_library) =
+            (0, 0, 0, 0);
         for piece in &odd {
             let lines = TextbookEnvelope::new(BearingKinematics::skf_6205())
                 .indicators(piece, 12_000.0, shaft_hz)
@@ -308,12 +336,20 @@ fn main() {
                 .decision
                 .verdict
                 != Verdict::Healthy) as usize;
+            pipeline.thresholds = library;
+            flagged_library += (pipeline
+                .run(piece, 12_000.0)
+                .expect("a healthy piece")
+                .decision
+                .verdict
+                != Verdict::Healthy) as usize;
         }
         held_out.push(vec![
             channel.to_string(),
             odd.len().to_string(),
             flagged_textbook.to_string(),
             flagged_fused.to_string(),
+            flagged_library.to_string(),
             flagged_default.to_string(),
         ]);
     }
@@ -342,6 +378,7 @@ fn main() {
             &residual_samples,
             &textbook_thresholds[record.fan_end as usize],
             &healthy_thresholds[record.fan_end as usize],
+            &calibrated[record.fan_end as usize].thresholds,
         ) {
             Ok(results) => rows.push(Row {
                 record: record.clone(),
@@ -361,6 +398,7 @@ fn main() {
         "feature_plot_residual",
         "textbook_envelope",
         "fused_healthy_thresholds",
+        "fused_calibrated",
     ];
     let mut table = Vec::new();
     let mut records_json = Vec::new();
@@ -402,6 +440,7 @@ fn main() {
             "residual feature plot (I/O/B)",
             "textbook envelope (margins I/O/B)",
             "fused, thresholds from the healthy record (I/O/B)",
+            "fused, calibrated on the healthy record (I/O/B)",
         ],
         &table,
     );
@@ -456,6 +495,7 @@ fn main() {
                 "pieces",
                 "textbook envelope",
                 "fused, healthy thresholds",
+                "fused, calibrated (α = 0.01)",
                 "fused (default)",
             ],
             &held_out,
@@ -501,7 +541,7 @@ fn main() {
         "cwru_evaluation.json",
         &json!({"quick": opts.quick, "seconds": opts.seconds, "records": records_json, "confusion": confusion_json,
             "healthy_held_out": held_out.iter().map(|r| json!({"channel": r[0], "pieces": r[1].parse::<usize>().unwrap_or(0),
-                "flagged": {"textbook_envelope": r[2].parse::<usize>().unwrap_or(0), "fused_healthy_thresholds": r[3].parse::<usize>().unwrap_or(0), "fused": r[4].parse::<usize>().unwrap_or(0)}})).collect::<Vec<_>>()}),
+                "flagged": {"textbook_envelope": r[2].parse::<usize>().unwrap_or(0), "fused_healthy_thresholds": r[3].parse::<usize>().unwrap_or(0), "fused_calibrated": r[4].parse::<usize>().unwrap_or(0), "fused": r[5].parse::<usize>().unwrap_or(0)}})).collect::<Vec<_>>()}),
     );
     println!("wrote {} and {}", svg.display(), json.display());
 }

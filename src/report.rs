@@ -2,7 +2,7 @@
 //! `/2`, described in docs/CLI.md), built in one place for the command line and the Python
 //! package (whose `Diagnosis.to_dict()` returns the same content).
 
-use featureplot::pipeline::{BearingDiagnosis, DiagnosisReport};
+use featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, HealthyCalibration};
 use featureplot::{AnalysisResult, BearingAnalysis, FaultFrequencies, FaultKind};
 use serde_json::{json, Value};
 
@@ -65,6 +65,22 @@ pub fn fused_json(
         "fault_frequencies_hz": fault_frequencies_json(f),
         "search_hz": r.searches.iter().map(|s| (s.kind.name().to_string(),
             json!([s.fundamental_hz.0, s.fundamental_hz.1]))).collect::<serde_json::Map<_, _>>(),
+    })
+}
+
+/// The `calibration` entry of the fused JSON when the thresholds were calibrated on the
+/// healthy recording `source` (`diagnose --calibrate-on`).
+pub fn calibration_json(source: &str, c: &HealthyCalibration) -> Value {
+    json!({
+        "source": source,
+        "pieces": c.pieces,
+        "piece_samples": c.piece_len,
+        "false_alarm": c.false_alarm,
+        "extra_bits": c.extra_bits,
+        "healthy_max_bits": {
+            "envelope_whitened": c.healthy_max.envelope_whitened,
+            "envelope_bands": c.healthy_max.envelope_bands,
+        },
     })
 }
 

@@ -433,3 +433,88 @@ fn feature_plot_options_on_the_fused_diagnosis_are_warned_about() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("feature-plot only"), "{err}");
 }
+
+/// `--calibrate-on`: a healthy recording at twice the rate is decimated, cut into pieces as
+/// long as the record, and the extra bits are log₂(6 / (α (n + 1))) (the rule of
+/// `featureplot::pipeline::calibration`); the neighbours of a good call are one-line errors.
+#[test]
+fn calibrating_on_a_healthy_recording() {
+    // Healthy: 8 s of a deterministic broadband background at 24 kHz (f32).
+    let healthy: Vec<f32> = (0..192_000)
+        .map(|i| {
+            let t = i as f64;
+            (0.05 * ((t * 0.809).sin() + (t * 0.3655).cos() + (t * 0.0917).sin())) as f32
+        })
+        .collect();
+    let healthy_path = temp("healthy_24k.f32");
+    std::fs::write(
+        &healthy_path,
+        healthy
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<u8>>(),
+    )
+    .unwrap();
+    let record = write_rows(
+        "calibrated_record.csv",
+        "accel\n",
+        outer_race_like().iter().map(|v| format!("{v}")),
+    );
+    let v = diagnose_json(
+        &record,
+        &["--calibrate-on", &healthy_path, "--calibrate-fs", "24000"],
+    );
+    let c = &v["calibration"];
+    // 8 s at 24 kHz decimated to 12 kHz: 96,000 samples, four pieces of the 2 s record.
+    assert_eq!(c["pieces"], 4, "{c}");
+    assert_eq!(c["piece_samples"], 24_000, "{c}");
+    let extra = c["extra_bits"].as_f64().unwrap();
+    assert!(
+        (extra - (6.0f64 / (0.01 * 5.0)).log2()).abs() < 1e-12,
+        "{extra}"
+    );
+    assert_eq!(v["verdict"], "outer_race", "{v}");
+    // Neighbours: a rate that is no integer multiple, a false alarm outside (0, 1), the
+    // feature plot (it takes --baseline), and --calibrate-fs without --calibrate-on.
+    let base = [
+        "diagnose",
+        record.as_str(),
+        "--fs",
+        "12000",
+        "--rpm",
+        "1800",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<String> {
+        base.iter()
+            .map(|s| s.to_string())
+            .chain(["--bearing", "skf-6205", "--calibrate-on", &healthy_path].map(String::from))
+            .chain(extra.iter().map(|s| s.to_string()))
+            .collect()
+    };
+    let run = |args: Vec<String>, needle: &str| {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        assert_fails(&args, needle);
+    };
+    run(with(&["--calibrate-fs", "30000"]), "integer multiple");
+    run(
+        with(&["--calibrate-fs", "24000", "--false-alarm", "0"]),
+        "--false-alarm",
+    );
+    run(
+        with(&["--calibrate-fs", "24000", "--method", "feature-plot"]),
+        "--baseline",
+    );
+    let (code, _, err) = machdiag(&[
+        "diagnose",
+        &record,
+        "--fs",
+        "12000",
+        "--rpm",
+        "1800",
+        "--bearing",
+        "skf-6205",
+        "--calibrate-fs",
+        "24000",
+    ]);
+    assert_eq!(code, 2, "{err}");
+}

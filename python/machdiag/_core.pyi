@@ -56,7 +56,9 @@ def diagnose(x: ArrayLike, fs: float, *, bearing: Optional[BearingLike] = None,
              rpm: Optional[float] = None, shaft_hz: Optional[float] = None,
              rpm_range: Optional[Tuple[float, float]] = None,
              speed_uncertainty: float = 0.02, source: Optional[str] = None,
-             kurtogram: bool = True) -> Diagnosis: ...
+             kurtogram: bool = True, healthy: Optional[ArrayLike] = None,
+             healthy_rpm: Optional[float] = None,
+             false_alarm: float = 0.01) -> Diagnosis: ...
 
 def feature_plot(x: ArrayLike, fs: float, feature: Union[str, Sequence[str], None] = None,
                  n_min: int = 2, n_max: Optional[int] = None,

@@ -4,10 +4,12 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use machdiag::featureplot::pipeline::checks::signal_warnings;
-use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
+use machdiag::featureplot::pipeline::{
+    BearingDiagnosis, DiagnosisReport, HealthyCalibration, ShaftSpeed,
+};
 use machdiag::featureplot::FeatureError;
 use machdiag::figures::fused_figure;
-use machdiag::report::{figure_title, fused_json, no_signal_json};
+use machdiag::report::{calibration_json, figure_title, fused_json, no_signal_json};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -40,6 +42,8 @@ struct Analysis {
     samples: Vec<f64>,
     pipeline: BearingDiagnosis,
     report: DiagnosisReport,
+    /// The healthy recording's calibration, when `healthy=` was given.
+    calibration: Option<HealthyCalibration>,
 }
 
 impl Diagnosis {
@@ -55,6 +59,9 @@ impl Diagnosis {
                     &a.report,
                 );
                 v["warnings"] = self.warnings.iter().cloned().collect();
+                if let Some(c) = &a.calibration {
+                    v["calibration"] = calibration_json("healthy", c);
+                }
                 v.to_string()
             }
             None => String::new(),
@@ -183,8 +190,13 @@ impl Diagnosis {
 /// `kurtogram=True` (as the command line) also computes the fast kurtogram for the report
 /// and the figure; it does not enter the decision, and `False` saves its time (a quarter of
 /// the pipeline's at 12 kHz, 40 % at 48 kHz).
+///
+/// `healthy=` (a healthy recording of the same machine and sensor, at `fs`) calibrates the
+/// envelope thresholds on it, as `diagnose --calibrate-on`: cut into pieces as long as `x`,
+/// each threshold the pieces' largest score plus log₂(6 / (false_alarm · (n + 1))) bits, at
+/// most 20; `healthy_rpm=` its speed if it differs from `rpm` (the same uncertainty).
 #[pyfunction]
-#[pyo3(signature = (x, fs, *, bearing = None, rpm = None, shaft_hz = None, rpm_range = None, speed_uncertainty = 0.02, source = None, kurtogram = true))]
+#[pyo3(signature = (x, fs, *, bearing = None, rpm = None, shaft_hz = None, rpm_range = None, speed_uncertainty = 0.02, source = None, kurtogram = true, healthy = None, healthy_rpm = None, false_alarm = 0.01))]
 pub fn diagnose(
     py: Python<'_>,
     x: &Bound<'_, PyAny>,
@@ -196,6 +208,9 @@ pub fn diagnose(
     speed_uncertainty: f64,
     source: Option<String>,
     kurtogram: bool,
+    healthy: Option<&Bound<'_, PyAny>>,
+    healthy_rpm: Option<f64>,
+    false_alarm: f64,
 ) -> PyResult<Diagnosis> {
     let b = bearing::resolve(bearing)?;
     let speed = match (shaft_hz, rpm, rpm_range) {
@@ -263,6 +278,37 @@ pub fn diagnose(
         });
     }
     let mut pipeline = BearingDiagnosis::new(b.kinematics, speed);
+    let calibration = match healthy {
+        None => None,
+        Some(h) => {
+            let h = signal(h, "healthy")?;
+            let healthy_samples = h.as_slice();
+            let mut healthy_pipeline = pipeline.clone();
+            if let Some(rpm) = healthy_rpm {
+                if !(rpm > 0.0 && rpm.is_finite()) {
+                    return Err(value_error(format!(
+                        "healthy_rpm must be positive, got {rpm}"
+                    )));
+                }
+                healthy_pipeline.speed = ShaftSpeed::Nominal {
+                    hz: rpm / 60.0,
+                    uncertainty: speed_uncertainty,
+                };
+            }
+            let c = py
+                .detach(|| {
+                    healthy_pipeline.calibrate_on_healthy(
+                        healthy_samples,
+                        fs,
+                        samples.len(),
+                        false_alarm,
+                    )
+                })
+                .map_err(value_error)?;
+            pipeline.thresholds = c.thresholds;
+            Some(c)
+        }
+    };
     pipeline.kurtogram = kurtogram;
     let (report, warnings) = py
         .detach(|| {
@@ -293,6 +339,7 @@ pub fn diagnose(
             samples: samples.to_vec(),
             pipeline,
             report,
+            calibration,
         }),
     })
 }

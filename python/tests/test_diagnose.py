@@ -113,6 +113,38 @@ def test_equals_command_line_json(tmp_path):
     assert d.to_dict() == json.loads(out)
 
 
+def test_healthy_calibration_equals_command_line(tmp_path):
+    """diagnose(healthy=...) is `diagnose --calibrate-on` (featureplot::pipeline::calibration):
+    the same thresholds, calibration record and verdict; a record 0.25 s long is scored
+    against 32 healthy pieces of its length, log2(6 / (0.01 * 33)) bits above their maxima."""
+    cli = cli_binary()
+    if cli is None:
+        pytest.skip("no machdiag command line built (set MACHDIAG_CLI)")
+    healthy = impacts(0, seconds=8.0, seed=5).astype("<f4")
+    x = impacts(F["bpfo"], seconds=0.25, noise=0.5, seed=3).astype("<f4")
+    hpath, xpath = tmp_path / "healthy.f32", tmp_path / "x.f32"
+    healthy.tofile(hpath)
+    x.tofile(xpath)
+    out = subprocess.run([cli, "diagnose", str(xpath), "--fs", str(FS), "--rpm", str(RPM),
+                          "--bearing", "skf-6205", "--calibrate-on", str(hpath), "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", source=str(xpath),
+                          healthy=healthy).to_dict()
+    c = json.loads(out)
+    assert d["calibration"].pop("source") == "healthy"
+    assert c["calibration"].pop("source") == str(hpath)
+    assert d == c
+    assert d["calibration"]["pieces"] == 32
+    assert d["calibration"]["extra_bits"] == pytest.approx(np.log2(6 / (0.01 * 33)), rel=1e-12)
+    thresholds = [f["threshold"] for m in d["methods"] if m["method"].startswith("envelope")
+                  for f in m["faults"]]
+    assert max(thresholds) <= 20.0 and min(thresholds) < 20.0
+    with pytest.raises(ValueError, match="false-alarm"):
+        machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", healthy=healthy, false_alarm=0.0)
+    with pytest.raises(ValueError, match="healthy_rpm"):
+        machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", healthy=healthy, healthy_rpm=-1.0)
+
+
 def test_envelope_margins_equal_numpy_peer():
     sys.path.insert(0, str(REPO / "benches" / "peers"))
     spec = importlib.util.spec_from_file_location("diagnose_peer", REPO / "benches" / "peers" / "diagnose_peer.py")

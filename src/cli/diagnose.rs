@@ -5,12 +5,17 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use machdiag::bearing::MachineStructure;
 use machdiag::featureplot::pipeline::checks::signal_warnings;
-use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
+use machdiag::featureplot::pipeline::{
+    BearingDiagnosis, DiagnosisReport, HealthyCalibration, ShaftSpeed,
+};
+use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{
     AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, Feature, Verdict,
 };
 use machdiag::figures::{diagnosis_figure, fused_figure};
-use machdiag::report::{feature_plot_json, figure_title, fused_json, no_signal_json};
+use machdiag::report::{
+    calibration_json, feature_plot_json, figure_title, fused_json, no_signal_json,
+};
 use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
 
 use super::say;
@@ -52,6 +57,22 @@ pub struct DiagnoseArgs {
     /// Sampling rate of the baseline (default: the same as the recording's).
     #[arg(long)]
     pub baseline_fs: Option<f64>,
+    /// A healthy recording of the same machine and sensor: the fused decision's envelope
+    /// thresholds are calibrated on it (cut into pieces as long as FILE; each threshold is
+    /// the pieces' largest score plus the bits that bring the false alarm to
+    /// --false-alarm, at most the default 20 bits).
+    #[arg(long, conflicts_with = "baseline")]
+    pub calibrate_on: Option<PathBuf>,
+    /// Sampling rate of --calibrate-on (default: the recording's; an integer multiple is
+    /// decimated with the anti-alias filter).
+    #[arg(long, requires = "calibrate_on")]
+    pub calibrate_fs: Option<f64>,
+    /// Shaft speed of the --calibrate-on recording in rpm (default: the recording's).
+    #[arg(long, requires = "calibrate_on")]
+    pub calibrate_rpm: Option<f64>,
+    /// False-alarm probability per record that --calibrate-on aims at.
+    #[arg(long, default_value_t = 0.01, requires = "calibrate_on")]
+    pub false_alarm: f64,
     /// Time feature of the plot (--method feature-plot).
     #[arg(long, default_value = "shape_factor", value_parser = parse_feature)]
     pub feature: Feature,
@@ -220,10 +241,23 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+    if args.method == "feature-plot" && args.calibrate_on.is_some() {
+        return Err(CliError::Usage(
+            "--calibrate-on calibrates the fused decision; --method feature-plot takes a healthy recording as --baseline".into(),
+        ));
+    }
     if args.method == "feature-plot" || args.baseline.is_some() {
         return run_feature_plot(&args, &samples, fs, speed.center_hz(), &source, kinematics);
     }
     let mut pipeline = BearingDiagnosis::new(kinematics, speed);
+    let calibration = match &args.calibrate_on {
+        None => None,
+        Some(path) => {
+            let c = calibrate(&args, path, &pipeline, samples.len(), fs)?;
+            pipeline.thresholds = c.thresholds;
+            Some((path.display().to_string(), c))
+        }
+    };
     // The kurtogram is reported (its most impulsive band), not used by the decision.
     pipeline.kurtogram = true;
     let report = pipeline.run(&samples, fs)?;
@@ -234,11 +268,68 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     if args.json {
         let mut v = fused_json(&source, samples.len(), fs, &pipeline, &report);
         v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
+        if let Some((healthy, c)) = &calibration {
+            v["calibration"] = calibration_json(healthy, c);
+        }
         print_json(&v);
     } else {
         print_fused(&source, &samples, fs, &pipeline, &report);
+        if let Some((healthy, c)) = &calibration {
+            say!(
+                "thresholds: calibrated on {healthy} ({} pieces of {:.3} s; each the pieces' largest score + {:.1} bits for a false alarm of {} per record, at most 20)",
+                c.pieces,
+                c.piece_len as f64 / fs,
+                c.extra_bits,
+                c.false_alarm
+            );
+        }
     }
     Ok(())
+}
+
+/// The fused thresholds calibrated on the healthy recording `path` (--calibrate-on), at
+/// the recording's rate (an integer multiple is decimated) and the healthy speed.
+fn calibrate(
+    args: &DiagnoseArgs,
+    path: &Path,
+    pipeline: &BearingDiagnosis,
+    record_len: usize,
+    fs: f64,
+) -> Result<HealthyCalibration, CliError> {
+    if !(args.false_alarm > 0.0 && args.false_alarm < 1.0) {
+        return Err(CliError::Usage(format!(
+            "--false-alarm must be in (0, 1), got {}",
+            args.false_alarm
+        )));
+    }
+    let mut input = args.input.clone();
+    input.fs = args.calibrate_fs.or(args.input.fs);
+    let (mut healthy, hfs) = load(path, &input)?;
+    if hfs != fs {
+        let ratio = hfs / fs;
+        let factor = ratio.round();
+        if factor >= 2.0 && (ratio - factor).abs() < 1e-9 * ratio {
+            healthy = decimate(&healthy, factor as usize)?;
+        } else {
+            return Err(CliError::Usage(format!(
+                "--calibrate-on {}: sampled at {hfs} Hz, the recording at {fs} Hz; give one at the same rate or an integer multiple of it",
+                path.display()
+            )));
+        }
+    }
+    let mut healthy_pipeline = pipeline.clone();
+    if let Some(rpm) = args.calibrate_rpm {
+        if !(rpm > 0.0 && rpm.is_finite()) {
+            return Err(CliError::Usage(format!(
+                "--calibrate-rpm must be positive, got {rpm}"
+            )));
+        }
+        healthy_pipeline.speed = ShaftSpeed::Nominal {
+            hz: rpm / 60.0,
+            uncertainty: args.speed_uncertainty,
+        };
+    }
+    Ok(healthy_pipeline.calibrate_on_healthy(&healthy, fs, record_len, args.false_alarm)?)
 }
 
 /// The samples' unit for the figure: `--unit`, else g for the formats that hold CWRU's g.

@@ -21,7 +21,9 @@
 //!    computed for the report only when [`BearingDiagnosis::kurtogram`] asks for it.
 //! 5. *Decision* ([`decision`]): 20 bits for the envelope methods (checked on healthy
 //!    records only), 3 for the feature plot; the primary fault keeps its support without
-//!    the other detected faults' lines; `multiple` only with support of its own.
+//!    the other detected faults' lines; `multiple` only with support of its own. With a
+//!    healthy recording of the machine the envelope thresholds can be calibrated on it
+//!    instead ([`calibration`]).
 //!
 //! ```
 //! use featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
@@ -41,6 +43,7 @@
 //! assert!(d.decision.margin > 1.0);
 //! ```
 
+pub mod calibration;
 pub mod checks;
 pub mod decision;
 pub mod evidence;
@@ -56,6 +59,7 @@ use crate::methods::envelope::{
 use crate::methods::kurtogram::{kurtogram, max_level, Kurtogram, KurtogramBand};
 use crate::methods::speed::{refine_shaft_speed_with, SpeedEstimate};
 
+pub use calibration::HealthyCalibration;
 pub use decision::{decide, Decision, FaultDecision, Thresholds, CALIBRATED};
 pub use evidence::{Method, MethodEvidence, MethodFault};
 
