@@ -203,38 +203,26 @@ fn calibrate_textbook(pieces: &[Vec<f64>], shaft_hz: f64) -> TextbookThresholds 
         .expect("the healthy record calibrates")
 }
 
+/// The healthy-record calibration (`featureplot::pipeline::calibration`) of the pieces, at
+/// the false alarm α.
+fn calibrate_on(pieces: &[Vec<f64>], shaft_hz: f64, alpha: f64) -> HealthyCalibration {
+    BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz))
+        .calibrate_on_healthy(&pieces.concat(), 12_000.0, pieces[0].len(), alpha)
+        .expect("the healthy record calibrates")
+}
+
 /// A diagnostic of the operating point: the fused decision with every method's threshold
 /// set, like the textbook method's, just above the largest score of the healthy pieces (at
-/// least 1 bit, 0.1 for the feature plot, so that a threshold stays positive).
+/// least 1 bit, 0.1 for the feature plot, so that a threshold stays positive; just above
+/// since the decision detects at a margin ≥ 1, the textbook method above 1).
 fn calibrate_fused(pieces: &[Vec<f64>], shaft_hz: f64) -> Thresholds {
-    let mut t = Thresholds {
-        envelope_whitened: [1.0; 3],
-        envelope_bands: [1.0; 3],
-        feature_plot: 0.1,
-    };
-    for piece in pieces {
-        let report =
-            BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz))
-                .run(piece, 12_000.0)
-                .expect("the healthy record is diagnosed");
-        for ev in &report.methods {
-            for (i, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
-                .into_iter()
-                .enumerate()
-            {
-                // Just above: the decision detects at a margin ≥ 1, the textbook above 1.
-                let score = ev.fault(kind).map_or(0.0, |f| f.score) * (1.0 + 1e-9);
-                match ev.method {
-                    Method::EnvelopeWhitened => {
-                        t.envelope_whitened[i] = t.envelope_whitened[i].max(score)
-                    }
-                    Method::EnvelopeBands => t.envelope_bands[i] = t.envelope_bands[i].max(score),
-                    Method::FeaturePlot => t.feature_plot = t.feature_plot.max(score),
-                }
-            }
-        }
+    let max = calibrate_on(pieces, shaft_hz, FALSE_ALARM).healthy_max;
+    let above = |v: f64, floor: f64| (v * (1.0 + 1e-9)).max(floor);
+    Thresholds {
+        envelope_whitened: max.envelope_whitened.map(|v| above(v, 1.0)),
+        envelope_bands: max.envelope_bands.map(|v| above(v, 1.0)),
+        feature_plot: above(max.feature_plot, 0.1),
     }
-    t
 }
 
 fn main() {
@@ -284,13 +272,10 @@ fn main() {
         .map(|healthy| calibrate_fused(&pieces_of(healthy), shaft_hz))
         .collect();
     // The library's calibration (featureplot::pipeline::calibration), α = 0.01 per record.
-    let calibrate = |healthy: &[f64]| -> HealthyCalibration {
-        let piece = pieces_of(healthy)[0].len();
-        BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz))
-            .calibrate_on_healthy(healthy, 12_000.0, piece, FALSE_ALARM)
-            .expect("the healthy record calibrates")
-    };
-    let calibrated: Vec<HealthyCalibration> = baselines.iter().map(|h| calibrate(h)).collect();
+    let calibrated: Vec<HealthyCalibration> = baselines
+        .iter()
+        .map(|h| calibrate_on(&pieces_of(h), shaft_hz, FALSE_ALARM))
+        .collect();
     for (channel, c) in ["drive end", "fan end"].iter().zip(&calibrated) {
         println!(
             "calibrated on the healthy {channel}: {} pieces of {} samples, +{:.2} bits, thresholds {:?}",
@@ -313,36 +298,28 @@ fn main() {
         let odd: Vec<Vec<f64>> = odd.into_iter().map(|p| p.1).collect();
         let textbook = calibrate_textbook(&even, shaft_hz);
         let fused = calibrate_fused(&even, shaft_hz);
-        let library = calibrate(&even.concat()).thresholds;
+        let library = calibrate_on(&even, shaft_hz, FALSE_ALARM).thresholds;
+        let flags = |thresholds: Thresholds, piece: &[f64]| -> usize {
+            let mut pipeline =
+                BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz));
+            pipeline.thresholds = thresholds;
+            let verdict = pipeline
+                .run(piece, 12_000.0)
+                .expect("a healthy piece")
+                .decision
+                .verdict;
+            usize::from(verdict != Verdict::Healthy)
+        };
         let (mut flagged_textbook, mut flagged_fused, mut flagged_default, mut flagged_library) =
             (0, 0, 0, 0);
         for piece in &odd {
             let lines = TextbookEnvelope::new(BearingKinematics::skf_6205())
                 .indicators(piece, 12_000.0, shaft_hz)
                 .expect("a healthy piece");
-            flagged_textbook += (textbook.verdict(&lines).0 != Verdict::Healthy) as usize;
-            let mut pipeline =
-                BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz));
-            flagged_default += (pipeline
-                .run(piece, 12_000.0)
-                .expect("a healthy piece")
-                .decision
-                .verdict
-                != Verdict::Healthy) as usize;
-            pipeline.thresholds = fused;
-            flagged_fused += (pipeline
-                .run(piece, 12_000.0)
-                .expect("a healthy piece")
-                .decision
-                .verdict
-                != Verdict::Healthy) as usize;
-            pipeline.thresholds = library;
-            flagged_library += (pipeline
-                .run(piece, 12_000.0)
-                .expect("a healthy piece")
-                .decision
-                .verdict
-                != Verdict::Healthy) as usize;
+            flagged_textbook += usize::from(textbook.verdict(&lines).0 != Verdict::Healthy);
+            flagged_default += flags(Thresholds::default(), piece);
+            flagged_fused += flags(fused, piece);
+            flagged_library += flags(library, piece);
         }
         held_out.push(vec![
             channel.to_string(),
