@@ -16,7 +16,12 @@
 //! - each threshold of the fused pipeline's envelope methods is at least 1.25 × the largest
 //!   healthy score, synthetic or real;
 //! - the fused pipeline's feature plot (of the prewhitened signal, as the reference feature
-//!   plot) stays below its threshold on every healthy record, synthetic or real.
+//!   plot) stays below its threshold on every healthy record, synthetic or real;
+//! - the healthy-recording calibration (`diagnose --calibrate-on`,
+//!   `featureplot::pipeline::calibration`, α = 0.01) flags at most α of new healthy
+//!   records (binomial mean + 3σ + 1): on half as many synthetic machines, thresholds from
+//!   a healthy recording ten record lengths long, then a second healthy record of the same
+//!   machine diagnosed.
 //!
 //! `cargo run --release --example threshold_calibration [-- --out DIR --quick]`
 
@@ -24,11 +29,11 @@ use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::analysis::{ENVELOPE_THRESHOLD, WELCH_THRESHOLD};
 use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed, CALIBRATED};
 use machdiag::featureplot::preprocess::decimate;
-use machdiag::featureplot::FaultKind;
 use machdiag::featureplot::{
     Baseline, BearingAnalysis, BearingKinematics, SpectralMethod, SyntheticBearing,
     DEFAULT_THRESHOLD, RESIDUAL_THRESHOLD,
 };
+use machdiag::featureplot::{FaultKind, Verdict};
 use machdiag::plot::{write_svg, BarPlot, Panel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -115,7 +120,9 @@ fn real_healthy() -> Vec<PipelineScores> {
 /// plot against a second healthy record of the same machine]`, each with one
 /// value per region (empty when a short record cannot resolve every region); and the fused
 /// pipeline's scores of the same record.
-fn record(seed: u64) -> (Indicators, Vec<PipelineScores>) {
+/// The synthetic healthy machine of `seed`: its signal's settings, bearing, rate and shaft
+/// speed.
+fn machine(seed: u64) -> (SyntheticBearing, BearingKinematics, f64, f64) {
     let mut rng = StdRng::seed_from_u64(seed);
     let bearings = [
         BearingKinematics::mb_er16k(),
@@ -138,6 +145,48 @@ fn record(seed: u64) -> (Indicators, Vec<PipelineScores>) {
     if rng.random::<bool>() {
         s.random_impacts = Some((rng.random_range(2.0..300.0), rng.random_range(0.1..2.0)));
     }
+    (s, bearing, fs, shaft)
+}
+
+/// Pieces of the healthy recording the calibration check cuts per machine.
+const CALIBRATION_PIECES: f64 = 10.0;
+/// The false alarm per record the calibration check asks for.
+const CALIBRATION_ALPHA: f64 = 0.01;
+
+/// The healthy-recording calibration (`diagnose --calibrate-on`) on the machine of `seed`:
+/// thresholds from ten record lengths of one healthy recording, then a second healthy
+/// record of the machine (other noise, phases and shocks) diagnosed with them. `Some` of
+/// what flagged it (`None` when healthy), `None` when the pipeline cannot run on it (a
+/// record too short).
+fn calibration_flags(seed: u64) -> Option<Option<String>> {
+    let (s, bearing, fs, shaft) = machine(seed);
+    let mut long = s.clone().with_seed(seed ^ 0x2545_f491);
+    long.duration_s = CALIBRATION_PIECES * s.duration_s;
+    let healthy = long.generate().ok()?;
+    let record = s.clone().with_seed(seed ^ 0x7f4a_7c15).generate().ok()?;
+    let mut pipeline = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft));
+    let cal = pipeline
+        .calibrate_on_healthy(&healthy, fs, record.len(), CALIBRATION_ALPHA)
+        .ok()?;
+    pipeline.thresholds = cal.thresholds;
+    let decision = pipeline.run(&record, fs).ok()?.decision;
+    Some((decision.verdict != Verdict::Healthy).then(|| {
+        let by = decision
+            .faults
+            .iter()
+            .filter(|f| f.reported)
+            .map(|f| format!("{} by {} ({:.2})", f.kind.name(), f.method.name(), f.margin))
+            .collect::<Vec<_>>()
+            .join(", ");
+        format!(
+            "machine {seed}: {:.0} Hz, {:.2} s, shaft {shaft:.1} Hz: {by}",
+            fs, s.duration_s
+        )
+    }))
+}
+
+fn record(seed: u64) -> (Indicators, Vec<PipelineScores>) {
+    let (s, bearing, fs, shaft) = machine(seed);
     let signal = s.generate().expect("valid synthetic settings");
     // The same machine recorded again (other noise, phases and shocks): a healthy baseline.
     let baseline = s
@@ -345,9 +394,32 @@ fn main() {
         ],
         &prow,
     );
+    // The healthy-recording calibration: about α of new healthy records flagged.
+    let machines = records / 2;
+    let flags: Vec<Option<String>> = (0..machines as u64)
+        .into_par_iter()
+        .filter_map(calibration_flags)
+        .collect();
+    let flagged_by: Vec<&String> = flags.iter().flatten().collect();
+    let flagged = flagged_by.len();
+    let expected = CALIBRATION_ALPHA * flags.len() as f64;
+    // The binomial count's mean + 3σ, and one more for small counts.
+    let allowed = (expected + 3.0 * expected.sqrt()).floor() as usize + 1;
+    let calibration_ok = flagged <= allowed;
+    failures += usize::from(!calibration_ok);
+    println!(
+        "\ncalibrated on a healthy recording ({CALIBRATION_PIECES} record lengths, α = {CALIBRATION_ALPHA}): {flagged} of {} new healthy records flagged (expected at most {expected:.1}; rule ≤ {allowed}) {}",
+        flags.len(),
+        if calibration_ok { "ok" } else { "RULE FAILS" }
+    );
+    for f in &flagged_by {
+        println!("  flagged: {f}");
+    }
     let json = opts.write_json(
         "threshold_calibration.json",
-        &json!({"records": records, "methods": summary, "pipeline": pipeline}),
+        &json!({"records": records, "methods": summary, "pipeline": pipeline,
+            "healthy_calibration": {"machines": flags.len(), "flagged": flagged, "alpha": CALIBRATION_ALPHA,
+                "pieces": CALIBRATION_PIECES, "allowed": allowed, "flagged_records": flagged_by}}),
     );
     println!("wrote {} and {}", svg.display(), json.display());
     if failures > 0 {
