@@ -26,7 +26,7 @@ use machdiag::bearing::traction::{slide_to_roll, TractionLaw};
 use machdiag::bearing::{simulate, BearingModel, BoundaryLubrication, SimulationOptions, Solver};
 use machdiag::core::Scalar;
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite, FaultSpec};
 use serde_json::json;
 
@@ -246,8 +246,12 @@ fn main() {
         "worst impact-window error (%)",
     )
     .with_series(Series::points("solvers and tolerances", cost, error));
-    let svg = opts.path("bearing_solver_accuracy.svg");
-    write_svg(&svg, &[Panel::Lines(plot)], 1, (800, 500)).expect("figure");
+    let svg = opts.write_figure(
+        "bearing_solver_accuracy.svg",
+        &[Panel::Lines(plot)],
+        1,
+        (800, 500),
+    );
     let json = opts.write_json(
         "bearing_solver_accuracy.json",
         &json!({

@@ -9,7 +9,7 @@ use machdiag::core::bond_graph::{BondGraph, Entry, Quantity};
 use machdiag::core::integrate::{Dopri5, Dopri5Options, OutputRecorder, SampleGrid, SystemOde};
 use machdiag::core::System;
 use machdiag::example_support::ExampleOptions;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -96,8 +96,7 @@ fn main() {
             exact.iter().step_by(20).copied().collect(),
         )),
     );
-    let svg = opts.path("bondgraph_rlc.svg");
-    write_svg(&svg, &[panel], 1, (720, 440)).expect("write SVG");
+    let svg = opts.write_figure("bondgraph_rlc.svg", &[panel], 1, (720, 440));
     let json = opts.write_json(
         "bondgraph_rlc.json",
         &json!({

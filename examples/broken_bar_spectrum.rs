@@ -10,7 +10,7 @@ use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::spectral::welch_psd;
 use machdiag::motor::InductionMotor;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -115,8 +115,7 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("broken_bar_spectrum.svg");
-    write_svg(&svg, &panels, 2, (700, 420)).expect("figure");
+    let svg = opts.write_figure("broken_bar_spectrum.svg", &panels, 2, (700, 420));
     let json = opts.write_json(
         "broken_bar_spectrum.json",
         &json!({ "record_s": record, "sampling_hz": fs, "cases": cases }),

@@ -29,7 +29,7 @@ use machdiag::featureplot::{
     Verdict,
 };
 use machdiag::input::CwruRecord;
-use machdiag::plot::{write_svg, BarPlot, Panel};
+use machdiag::plot::{BarPlot, Panel};
 use serde_json::json;
 
 /// The false-alarm probability per record of the healthy-record calibration.
@@ -486,9 +486,8 @@ fn main() {
             .map(|r| r.results[3].1.by_name(k).map_or(0.0, |i| i.value.max(0.0)))
             .collect()
     };
-    let svg = opts.path("cwru_evaluation.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "cwru_evaluation.svg",
         &[Panel::Bars(BarPlot {
             title: "CWRU drive end: feature-plot indicators (threshold 3)".into(),
             y_label: "indicator".into(),
@@ -509,11 +508,7 @@ fn main() {
         })],
         1,
         (1800, 480),
-    )
-    .unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    );
     let json = opts.write_json(
         "cwru_evaluation.json",
         &json!({"quick": opts.quick, "seconds": opts.seconds, "records": records_json, "confusion": confusion_json,

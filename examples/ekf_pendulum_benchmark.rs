@@ -16,7 +16,7 @@
 use machdiag::core::{Scalar, System};
 use machdiag::ekf::{monte_carlo_consistency, nees, ContinuousDiscreteEkf, Propagation};
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use nalgebra::DMatrix;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -190,8 +190,12 @@ fn main() {
             results[0].5.iter().map(|r| r[1]).collect(),
         ))
         .with_series(Series::line("EKF", t, results[0].6.clone()));
-    let svg = opts.path("ekf_pendulum_benchmark.svg");
-    write_svg(&svg, &[Panel::Lines(plot)], 1, (900, 480)).expect("figure");
+    let svg = opts.write_figure(
+        "ekf_pendulum_benchmark.svg",
+        &[Panel::Lines(plot)],
+        1,
+        (900, 480),
+    );
     let json = opts.write_json(
         "ekf_pendulum_benchmark.json",
         &json!({ "runs": runs, "steps": steps, "rmse_theta": rmse0, "rmse_omega": rmse1,

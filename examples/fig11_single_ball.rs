@@ -14,7 +14,7 @@ use machdiag::bearing::{
 use machdiag::core::integrate::{Dopri5, Dopri5Options, OutputRecorder, SampleGrid, SystemOde};
 use machdiag::core::System;
 use machdiag::example_support::ExampleOptions;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -163,8 +163,7 @@ fn main() {
                 )),
         ),
     ];
-    let svg = opts.path("fig11_single_ball.svg");
-    write_svg(&svg, &panels, 2, (620, 420)).expect("figure");
+    let svg = opts.write_figure("fig11_single_ball.svg", &panels, 2, (620, 420));
     let json = opts.write_json(
         "fig11_single_ball.json",
         &json!({

@@ -13,7 +13,7 @@ use machdiag::bearing::{
     BoundaryLubrication,
 };
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -117,8 +117,7 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig14_load_zone.svg");
-    write_svg(&svg, &panels, 2, (700, 450)).expect("figure");
+    let svg = opts.write_figure("fig14_load_zone.svg", &panels, 2, (700, 450));
     let json = opts.write_json("fig14_load_zone.json", &json!({ "cases": cases }));
     println!("wrote {} and {}", svg.display(), json.display());
 }

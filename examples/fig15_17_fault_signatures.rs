@@ -18,7 +18,7 @@ use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::spectral::{select_envelope_band, squared_envelope_spectrum};
 use machdiag::featureplot::{BearingAnalysis, BearingKinematics};
 use machdiag::figures::waveform_panel;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite};
 use serde_json::json;
 
@@ -232,8 +232,7 @@ fn main() {
         &diagnosis_rows,
     );
     println!("solver: {}", solver.name());
-    let svg = opts.path("fig15_17_fault_signatures.svg");
-    write_svg(&svg, &panels, 3, (620, 360)).expect("figure");
+    let svg = opts.write_figure("fig15_17_fault_signatures.svg", &panels, 3, (620, 360));
     let json = opts.write_json(
         "fig15_17_fault_signatures.json",
         &json!({ "duration_s": duration, "faults": results }),

@@ -21,7 +21,7 @@ use machdiag::bearing::structure::{
 };
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::spectral::welch_psd;
-use machdiag::plot::{write_svg, HeatMap, LinePlot, Panel, Series};
+use machdiag::plot::{HeatMap, LinePlot, Panel, Series};
 use rand_distr::{Distribution, Normal};
 use serde_json::json;
 
@@ -144,8 +144,12 @@ fn main() {
     for f in RIG_CRITICAL_SPEEDS_HZ {
         order = order.with_marker(format!("{f:.0} Hz (dissertation)"), f);
     }
-    let svg = opts.path("fig18_waterfall.svg");
-    write_svg(&svg, &[waterfall, Panel::Lines(order)], 1, (900, 600)).expect("figure");
+    let svg = opts.write_figure(
+        "fig18_waterfall.svg",
+        &[waterfall, Panel::Lines(order)],
+        1,
+        (900, 600),
+    );
     let json_path = opts.write_json(
         "fig18_waterfall.json",
         &json!({

@@ -19,7 +19,7 @@ use machdiag::bearing::structure::{
     housing_response, MachineStructure, RIG_NATURAL_FREQUENCIES_HZ,
 };
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use rustfft::num_complex::Complex64;
 use rustfft::FftPlanner;
 use serde_json::json;
@@ -192,14 +192,12 @@ fn main() {
     for f in RIG_NATURAL_FREQUENCIES_HZ {
         spectrum_plot = spectrum_plot.with_marker(format!("{f:.0} Hz (dissertation)"), f);
     }
-    let svg = opts.path("fig19_20_hammer_test.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "fig19_20_hammer_test.svg",
         &[Panel::Lines(waveform), Panel::Lines(spectrum_plot)],
         1,
         (900, 800),
-    )
-    .expect("figure");
+    );
     let json_path = opts.write_json(
         "fig19_20_hammer_test.json",
         &json!({

@@ -16,7 +16,7 @@ use machdiag::bearing::{
     HertzContact,
 };
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -145,8 +145,12 @@ fn main() {
         curve,
     ))
     .with_series(Series::points("dynamic model", dyn_speeds, dyn_um));
-    let svg = opts.path("fig21_centrifugal.svg");
-    write_svg(&svg, &[Panel::Lines(plot)], 1, (800, 500)).expect("figure");
+    let svg = opts.write_figure(
+        "fig21_centrifugal.svg",
+        &[Panel::Lines(plot)],
+        1,
+        (800, 500),
+    );
     let json = opts.write_json(
         "fig21_centrifugal.json",
         &json!({

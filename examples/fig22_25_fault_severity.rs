@@ -10,7 +10,7 @@
 //! default 0; `rig`: the housing on the machine structure, its acceleration recorded)
 
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite};
 use serde_json::json;
 
@@ -129,8 +129,7 @@ fn main() {
         &["fault", "case", "w × h mm", "peak m/s²", "rms m/s²"],
         &rows,
     );
-    let svg = opts.path("fig22_25_fault_severity.svg");
-    write_svg(&svg, &panels, 2, (700, 420)).expect("figure");
+    let svg = opts.write_figure("fig22_25_fault_severity.svg", &panels, 2, (700, 420));
     let json = opts.write_json(
         "fig22_25_fault_severity.json",
         &json!({ "duration_s": duration, "shaft_mass_kg": shaft, "solver": solver.name(),

@@ -12,7 +12,7 @@
 
 use machdiag::bearing::{FaultFrequencies, SimulationOptions};
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite, FaultSpec};
 use serde_json::json;
 
@@ -152,8 +152,7 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig26_31_contact_dynamics.svg");
-    write_svg(&svg, &panels, 3, (600, 400)).expect("figure");
+    let svg = opts.write_figure("fig26_31_contact_dynamics.svg", &panels, 3, (600, 400));
     let json = opts.write_json("fig26_31_contact_dynamics.json", &json!({ "cases": out }));
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -8,7 +8,7 @@
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::feature_plot::average_segments;
 use machdiag::featureplot::{feature_plot, Feature, SegmentRange};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -72,9 +72,8 @@ fn main() {
         .zip(sf.iter().copied())
         .filter(|(f, _)| *f <= 60.0)
         .unzip();
-    let svg = opts.path("fig32_sine_feature_plot.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "fig32_sine_feature_plot.svg",
         &[
             Panel::Lines(
                 LinePlot::new("(A) D = sin and |D|", "t (s)", "D")
@@ -99,11 +98,7 @@ fn main() {
         ],
         2,
         (600, 400),
-    )
-    .unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    );
     let json = opts.write_json(
         "fig32_sine_feature_plot.json",
         &json!({"samples": x.len(), "sampling_hz": fs,

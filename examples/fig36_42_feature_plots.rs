@@ -12,7 +12,7 @@ use machdiag::featureplot::{
     BearingAnalysis, BearingKinematics, FaultKind, Feature, SyntheticBearing,
 };
 use machdiag::figures::{frequency_feature_panel, time_feature_panel, waveform_panel};
-use machdiag::plot::{write_svg, BarPlot, Panel};
+use machdiag::plot::{BarPlot, Panel};
 use serde_json::json;
 
 fn main() {
@@ -105,11 +105,7 @@ fn main() {
         categories,
         groups: norm,
     }));
-    let svg = opts.path("fig36_42_feature_plots.svg");
-    write_svg(&svg, &panels, 3, (560, 360)).unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    let svg = opts.write_figure("fig36_42_feature_plots.svg", &panels, 3, (560, 360));
     let f = bearing.fault_frequencies(35.0).expect("valid");
     let json = opts.write_json(
         "fig36_42_feature_plots.json",

@@ -9,7 +9,7 @@ use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::{
     BearingAnalysis, BearingKinematics, FaultKind, Feature, SyntheticBearing,
 };
-use machdiag::plot::{write_svg, BarPlot, Panel};
+use machdiag::plot::{BarPlot, Panel};
 use serde_json::json;
 
 fn main() {
@@ -76,11 +76,7 @@ fn main() {
         out.push(json!({"case": name, "features": per_feature}));
     }
     print_table(&["case", "feature", "IRF", "ORF", "BF", "verdict"], &rows);
-    let svg = opts.path("fig43_features.svg");
-    write_svg(&svg, &panels, 1, (1500, 380)).unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    let svg = opts.write_figure("fig43_features.svg", &panels, 1, (1500, 380));
     let json = opts.write_json(
         "fig43_features.json",
         &json!({"duration_s": duration, "cases": out}),

@@ -15,7 +15,7 @@ use machdiag::featureplot::{
 };
 use machdiag::figures::frequency_feature_panel;
 use machdiag::input::{cwru_dir, cwru_manifest, cwru_samples};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn ind(r: &machdiag::featureplot::Diagnosis, n: &str) -> f64 {
@@ -188,11 +188,7 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig44_short_record.svg");
-    write_svg(&svg, &panels, 2, (640, 360)).unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    let svg = opts.write_figure("fig44_short_record.svg", &panels, 2, (640, 360));
     let json = opts.write_json("fig44_short_record.json", &json!({"records": out}));
     println!("wrote {} and {}", svg.display(), json.display());
 }

@@ -21,7 +21,7 @@ use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::{BearingAnalysis, BearingKinematics, Feature, Preprocessing};
 use machdiag::figures::frequency_feature_panel;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use machdiag::simulation::{BearingScenario, FaultSite, RoughnessSpec};
 use rayon::prelude::*;
 use serde_json::json;
@@ -159,8 +159,7 @@ fn main() {
         structure.rotor.misalignment_1x_n,
         structure.rotor.misalignment_2x_n
     );
-    let svg = opts.path("fig45_50_rough_surface.svg");
-    write_svg(&svg, &panels, 3, (560, 380)).expect("figure");
+    let svg = opts.write_figure("fig45_50_rough_surface.svg", &panels, 3, (560, 380));
     let json_path = opts.write_json(
         "fig45_50_rough_surface.json",
         &json!({

@@ -13,7 +13,7 @@ use machdiag::core::integrate::{Dopri5, Dopri5Options, OutputRecorder, SampleGri
 use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::InductionMotor;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn simulate<S: System>(sys: &S, duration: f64, fs: f64) -> (Vec<f64>, Vec<Vec<f64>>, f64) {
@@ -130,8 +130,7 @@ fn main() {
                 )),
         ),
     ];
-    let svg = opts.path("fig51_motor_bond_graph.svg");
-    write_svg(&svg, &panels, 2, (620, 420)).expect("figure");
+    let svg = opts.write_figure("fig51_motor_bond_graph.svg", &panels, 2, (620, 420));
     let json = opts.write_json(
         "fig51_motor_bond_graph.json",
         &json!({

@@ -9,7 +9,7 @@ use machdiag::core::System;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::InductionMotor;
 use machdiag::motor_study::startup;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 const RPM: f64 = 60.0 / std::f64::consts::TAU;
@@ -107,8 +107,7 @@ fn main() {
                 )),
         ),
     ];
-    let svg = opts.path("fig52_startup.svg");
-    write_svg(&svg, &panels, 3, (620, 420)).expect("figure");
+    let svg = opts.write_figure("fig52_startup.svg", &panels, 3, (620, 420));
     let json = opts.write_json(
         "fig52_startup.json",
         &json!({

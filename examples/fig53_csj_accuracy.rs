@@ -16,7 +16,7 @@ use machdiag::motor::InductionMotor;
 use machdiag::observability::{
     observability_matrix, Analysis, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -116,14 +116,12 @@ fn main() {
         &["method", "σ error vs dual", "entry error / max", "time (s)"],
         &rows,
     );
-    let svg = opts.path("fig53_csj_accuracy.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "fig53_csj_accuracy.svg",
         &[Panel::Lines(sv_plot), Panel::Lines(err_plot)],
         2,
         (760, 480),
-    )
-    .expect("figure");
+    );
     let json = opts.write_json(
         "fig53_csj_accuracy.json",
         &json!({ "times": trajectory.times.len(), "step_s": step, "states": motor.state_names(),

@@ -14,7 +14,7 @@ use machdiag::motor::InductionMotor;
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 /// Table 9 (outputs: 0 i1, 1 i2, 2 i3, 3 ω, 4 θ).
@@ -117,14 +117,12 @@ fn main() {
             c.index.iter().map(|v| v.min(1e300).log10()).collect(),
         ));
     }
-    let svg = opts.path("fig54_55_sensor_configurations.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "fig54_55_sensor_configurations.svg",
         &[Panel::Lines(rank_plot), Panel::Lines(index_plot)],
         2,
         (760, 480),
-    )
-    .expect("figure");
+    );
     let json = opts.write_json(
         "fig54_55_sensor_configurations.json",
         &json!({

@@ -13,7 +13,7 @@ use machdiag::motor::{InductionMotor, LumpedRotor};
 use machdiag::observability::{
     sweep, AnalysisSettings, Differentiation, ObservabilityProblem, Scaling, Trajectory,
 };
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 fn main() {
@@ -124,8 +124,12 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig56_parameter_identifiability.svg");
-    write_svg(&svg, &[Panel::Lines(plot)], 1, (900, 520)).expect("figure");
+    let svg = opts.write_figure(
+        "fig56_parameter_identifiability.svg",
+        &[Panel::Lines(plot)],
+        1,
+        (900, 520),
+    );
     let json = opts.write_json(
         "fig56_parameter_identifiability.json",
         &json!({ "times_s": trajectory.times, "sensors": ["i1", "i2", "i3", "theta", "omega"],

@@ -25,7 +25,7 @@ use machdiag::ekf::{
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::{InductionMotor, LumpedRotor};
 use machdiag::observability::Scaling;
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 
@@ -250,11 +250,9 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig58_62_parameter_tuning.svg");
-    write_svg(&svg, &panels, 5, (420, 320)).expect("figure");
+    let svg = opts.write_figure("fig58_62_parameter_tuning.svg", &panels, 5, (420, 320));
     let (bar_panels, broken_bar) = broken_bar_detection(fs);
-    let bar_svg = opts.path("fig58_62_broken_bar.svg");
-    write_svg(&bar_svg, &bar_panels, 2, (560, 380)).expect("figure");
+    opts.write_figure("fig58_62_broken_bar.svg", &bar_panels, 2, (560, 380));
     let json = opts.write_json(
         "fig58_62_parameter_tuning.json",
         &json!({ "sampling_hz": fs, "duration_s": duration, "sensor_sets": out, "broken_bar": broken_bar }),

@@ -11,7 +11,7 @@ use machdiag::core::{Augmented, System};
 use machdiag::ekf::{ContinuousDiscreteEkf, Experiment, ParameterChange, Propagation};
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::{InductionMotor, LumpedRotor};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 
@@ -157,8 +157,12 @@ fn main() {
         t,
         estimate.iter().step_by(5).copied().collect(),
     ));
-    let svg = opts.path("fig63_load_estimation.svg");
-    write_svg(&svg, &[Panel::Lines(plot)], 1, (900, 500)).expect("figure");
+    let svg = opts.write_figure(
+        "fig63_load_estimation.svg",
+        &[Panel::Lines(plot)],
+        1,
+        (900, 500),
+    );
     let json = opts.write_json(
         "fig63_load_estimation.json",
         &json!({ "sampling_hz": fs, "sensors": ["i1", "i2", "i3"], "intervals": intervals,

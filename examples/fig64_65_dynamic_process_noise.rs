@@ -13,7 +13,7 @@ use machdiag::ekf::{
 };
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::motor::{InductionMotor, LumpedRotor};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 
@@ -165,14 +165,12 @@ fn main() {
         ],
         &rows,
     );
-    let svg = opts.path("fig64_65_dynamic_process_noise.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "fig64_65_dynamic_process_noise.svg",
         &[Panel::Lines(est_plot), Panel::Lines(index_plot)],
         2,
         (760, 460),
-    )
-    .expect("figure");
+    );
     let json = opts.write_json(
         "fig64_65_dynamic_process_noise.json",
         &json!({ "sampling_hz": fs, "steps_ohm": [2.1, 5.0, 3.5], "cases": out }),

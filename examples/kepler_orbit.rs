@@ -9,7 +9,7 @@ use machdiag::core::integrate::{
     Dopri5, Dopri5Options, FnOde, Ode, Rk4, SampleGrid, StateRecorder,
 };
 use machdiag::example_support::{print_table, ExampleOptions};
-use machdiag::plot::{write_svg, LinePlot, Panel, Series};
+use machdiag::plot::{LinePlot, Panel, Series};
 use serde_json::json;
 
 const E: f64 = 0.6;
@@ -126,9 +126,8 @@ fn main() {
     for s in error_series {
         err_plot = err_plot.with_series(s);
     }
-    let svg = opts.path("kepler_orbit.svg");
-    write_svg(
-        &svg,
+    let svg = opts.write_figure(
+        "kepler_orbit.svg",
         &[
             Panel::Lines(
                 LinePlot::new(format!("Orbit, e = {E}"), "q_x", "q_y")
@@ -138,11 +137,7 @@ fn main() {
         ],
         2,
         (560, 420),
-    )
-    .unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+    );
     let json = opts.write_json(
         "kepler_orbit.json",
         &json!({"eccentricity": E, "orbits": orbits, "sampling_hz": fs, "samples": n, "runs": results}),

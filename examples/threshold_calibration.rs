@@ -34,7 +34,7 @@ use machdiag::featureplot::{
     DEFAULT_THRESHOLD, RESIDUAL_THRESHOLD,
 };
 use machdiag::featureplot::{FaultKind, Verdict};
-use machdiag::plot::{write_svg, BarPlot, Panel};
+use machdiag::plot::{BarPlot, Panel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
@@ -308,22 +308,12 @@ fn main() {
                 .count() as f64
         })
         .collect();
-    let svg = opts.path("threshold_calibration.svg");
-    write_svg(
-        &svg,
-        &[Panel::Bars(BarPlot {
+    let svg = opts.write_figure("threshold_calibration.svg", &[Panel::Bars(BarPlot {
             title: format!("Feature-plot indicators of {records} healthy records (threshold {DEFAULT_THRESHOLD})"),
             y_label: "count".into(),
             categories: edges.windows(2).map(|w| format!("{:.1}", w[0])).collect(),
             groups: vec![("healthy".into(), counts)],
-        })],
-        1,
-        (900, 420),
-    )
-    .unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(2)
-    });
+        })], 1, (900, 420));
     // The fused pipeline's envelope methods: per method and fault, the largest healthy score.
     let real = real_healthy();
     let names = [
