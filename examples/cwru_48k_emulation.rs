@@ -111,12 +111,14 @@ fn main() {
         }
         x
     };
+    // Every record read once.
+    let records: Vec<(&CwruRecord, Vec<f64>)> = manifest.iter().map(|r| (r, load(r))).collect();
     // The high band's level, per channel, from the healthy 48 kHz baseline.
     let ratio = |fan_end: bool| {
-        manifest
+        records
             .iter()
-            .find(|r| r.fault == "normal" && r.fan_end == fan_end && r.sampling_hz == 48_000.0)
-            .map(|r| high_band_ratio(&load(r)))
+            .find(|(r, _)| r.fault == "normal" && r.fan_end == fan_end && r.sampling_hz == 48_000.0)
+            .map(|(_, x)| high_band_ratio(x))
     };
     let (Some(de), Some(fe)) = (ratio(false), ratio(true)) else {
         eprintln!("error: the subset's 48 kHz healthy baselines are missing");
@@ -127,19 +129,19 @@ fn main() {
     let mut json_rows = Vec::new();
     let mut margins = (Vec::new(), Vec::new());
     let mut same = 0;
-    for (i, r) in manifest
+    for (i, (r, x)) in records
         .iter()
-        .filter(|r| !(opts.quick && r.fan_end))
+        .filter(|(r, _)| !(opts.quick && r.fan_end))
         .enumerate()
     {
-        let x = load(r);
+        let x = x.as_slice();
         let (low, high) = if r.sampling_hz == 48_000.0 {
-            let low = decimate(&x, 4).expect("long record");
-            (diagnose(r, &low, 12_000.0), diagnose(r, &x, 48_000.0))
+            let low = decimate(x, 4).expect("long record");
+            (diagnose(r, &low, 12_000.0), diagnose(r, x, 48_000.0))
         } else {
             let ratio = if r.fan_end { fe } else { de };
-            let wide = emulate_48k(&x, ratio, i as u64 + 1);
-            (diagnose(r, &x, 12_000.0), diagnose(r, &wide, 48_000.0))
+            let wide = emulate_48k(x, ratio, i as u64 + 1);
+            (diagnose(r, x, 12_000.0), diagnose(r, &wide, 48_000.0))
         };
         let (low, high) = match (low, high) {
             (Ok(a), Ok(b)) => (a, b),

@@ -269,7 +269,10 @@ pub fn catalog_bearing(name: &str) -> Result<BearingGeometry, BearingError> {
         "skf-6205" | "6205" => Ok(BearingGeometry::skf_6205()),
         "skf-6203" | "6203" => Ok(BearingGeometry::skf_6203()),
         _ => Err(BearingError::InvalidGeometry {
-            reason: format!("unknown bearing '{name}' (mb-er16k, skf-6205, skf-6203)"),
+            reason: format!(
+                "unknown bearing '{name}' ({})",
+                featureplot::BearingKinematics::CATALOG.join(", ")
+            ),
         }),
     }
 }
