@@ -18,12 +18,15 @@
 //! which the benchmark study also reports for these files), and the fan-end channels
 //! without a baseline.
 //! * the fused diagnosis (`diagnose`'s default): every record its independent Python peer
-//!   names right.
+//!   names right;
+//! * the textbook squared-envelope comparator (`featureplot::methods::textbook`): the
+//!   verdicts of its NumPy peer on all 38 records, at full length and with 0.1 s.
 //!
 //! Without the data folder (a clone of the repository alone) the tests print a note and pass;
 //! with `MACHDIAG_CWRU_DIR` set they need it.
 //! The full table is in docs/REPRODUCTION.md (`cargo run --release --example cwru_evaluation`).
 
+use machdiag::featureplot::methods::textbook::TextbookEnvelope;
 use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{Baseline, BearingAnalysis, BearingKinematics, Verdict};
@@ -120,6 +123,131 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
         .run(&x, fs)
         .unwrap();
         assert_eq!(got.verdict(), want, "{name}: {:?}", got.decision);
+    }
+}
+
+/// The textbook squared-envelope comparator's verdicts by its NumPy peer
+/// (`python3 benches/peers/diagnose_peer.py --textbook DIR`, NumPy 2.4.6 / SciPy 1.17.1,
+/// written from `featureplot::methods::textbook`'s documentation), thresholds from the
+/// healthy record of the same channel (at 1796 rpm): full length.
+const TEXTBOOK_PEER_FULL: [(&str, Verdict); 38] = [
+    ("cwru_de12k_b007_0hp_118", Verdict::OuterRace),
+    ("cwru_de12k_b007_0hp_118_fe", Verdict::Ball),
+    ("cwru_de12k_b007_1hp_119", Verdict::InnerRace),
+    ("cwru_de12k_b007_1hp_119_fe", Verdict::Ball),
+    ("cwru_de12k_b014_0hp_185", Verdict::Ball),
+    ("cwru_de12k_b014_0hp_185_fe", Verdict::Ball),
+    ("cwru_de12k_b014_1hp_186", Verdict::Ball),
+    ("cwru_de12k_b014_1hp_186_fe", Verdict::Healthy),
+    ("cwru_de12k_b021_0hp_222", Verdict::InnerRace),
+    ("cwru_de12k_b021_0hp_222_fe", Verdict::Ball),
+    ("cwru_de12k_b021_1hp_223", Verdict::InnerRace),
+    ("cwru_de12k_b021_1hp_223_fe", Verdict::Ball),
+    ("cwru_de12k_ir007_0hp_105", Verdict::InnerRace),
+    ("cwru_de12k_ir007_0hp_105_fe", Verdict::InnerRace),
+    ("cwru_de12k_ir007_1hp_106", Verdict::InnerRace),
+    ("cwru_de12k_ir007_1hp_106_fe", Verdict::InnerRace),
+    ("cwru_de12k_ir014_0hp_169", Verdict::InnerRace),
+    ("cwru_de12k_ir014_0hp_169_fe", Verdict::Ball),
+    ("cwru_de12k_ir014_1hp_170", Verdict::InnerRace),
+    ("cwru_de12k_ir014_1hp_170_fe", Verdict::Ball),
+    ("cwru_de12k_ir021_0hp_209", Verdict::InnerRace),
+    ("cwru_de12k_ir021_0hp_209_fe", Verdict::Ball),
+    ("cwru_de12k_ir021_1hp_210", Verdict::InnerRace),
+    ("cwru_de12k_ir021_1hp_210_fe", Verdict::InnerRace),
+    ("cwru_de12k_or007at6_0hp_130", Verdict::OuterRace),
+    ("cwru_de12k_or007at6_0hp_130_fe", Verdict::OuterRace),
+    ("cwru_de12k_or007at6_1hp_131", Verdict::OuterRace),
+    ("cwru_de12k_or007at6_1hp_131_fe", Verdict::OuterRace),
+    ("cwru_de12k_or014at6_0hp_197", Verdict::InnerRace),
+    ("cwru_de12k_or014at6_0hp_197_fe", Verdict::OuterRace),
+    ("cwru_de12k_or014at6_1hp_198", Verdict::InnerRace),
+    ("cwru_de12k_or014at6_1hp_198_fe", Verdict::Healthy),
+    ("cwru_de12k_or021at6_0hp_234", Verdict::OuterRace),
+    ("cwru_de12k_or021at6_0hp_234_fe", Verdict::OuterRace),
+    ("cwru_de12k_or021at6_1hp_235", Verdict::OuterRace),
+    ("cwru_de12k_or021at6_1hp_235_fe", Verdict::OuterRace),
+    ("cwru_normal48k_0hp_097", Verdict::Healthy),
+    ("cwru_normal48k_0hp_097_fe", Verdict::Healthy),
+];
+
+/// The same with the first 0.1 s of each record and thresholds from the healthy record's
+/// 0.1 s pieces (`--textbook DIR --seconds 0.1`).
+const TEXTBOOK_PEER_SHORT: [(&str, Verdict); 38] = [
+    ("cwru_de12k_b007_0hp_118", Verdict::Healthy),
+    ("cwru_de12k_b007_0hp_118_fe", Verdict::InnerRace),
+    ("cwru_de12k_b007_1hp_119", Verdict::Healthy),
+    ("cwru_de12k_b007_1hp_119_fe", Verdict::Healthy),
+    ("cwru_de12k_b014_0hp_185", Verdict::Healthy),
+    ("cwru_de12k_b014_0hp_185_fe", Verdict::Healthy),
+    ("cwru_de12k_b014_1hp_186", Verdict::Ball),
+    ("cwru_de12k_b014_1hp_186_fe", Verdict::Healthy),
+    ("cwru_de12k_b021_0hp_222", Verdict::Ball),
+    ("cwru_de12k_b021_0hp_222_fe", Verdict::Healthy),
+    ("cwru_de12k_b021_1hp_223", Verdict::Ball),
+    ("cwru_de12k_b021_1hp_223_fe", Verdict::Healthy),
+    ("cwru_de12k_ir007_0hp_105", Verdict::InnerRace),
+    ("cwru_de12k_ir007_0hp_105_fe", Verdict::InnerRace),
+    ("cwru_de12k_ir007_1hp_106", Verdict::InnerRace),
+    ("cwru_de12k_ir007_1hp_106_fe", Verdict::InnerRace),
+    ("cwru_de12k_ir014_0hp_169", Verdict::Healthy),
+    ("cwru_de12k_ir014_0hp_169_fe", Verdict::Healthy),
+    ("cwru_de12k_ir014_1hp_170", Verdict::Healthy),
+    ("cwru_de12k_ir014_1hp_170_fe", Verdict::Healthy),
+    ("cwru_de12k_ir021_0hp_209", Verdict::InnerRace),
+    ("cwru_de12k_ir021_0hp_209_fe", Verdict::Healthy),
+    ("cwru_de12k_ir021_1hp_210", Verdict::InnerRace),
+    ("cwru_de12k_ir021_1hp_210_fe", Verdict::Healthy),
+    ("cwru_de12k_or007at6_0hp_130", Verdict::Healthy),
+    ("cwru_de12k_or007at6_0hp_130_fe", Verdict::Healthy),
+    ("cwru_de12k_or007at6_1hp_131", Verdict::Healthy),
+    ("cwru_de12k_or007at6_1hp_131_fe", Verdict::Healthy),
+    ("cwru_de12k_or014at6_0hp_197", Verdict::Ball),
+    ("cwru_de12k_or014at6_0hp_197_fe", Verdict::Healthy),
+    ("cwru_de12k_or014at6_1hp_198", Verdict::Healthy),
+    ("cwru_de12k_or014at6_1hp_198_fe", Verdict::Healthy),
+    ("cwru_de12k_or021at6_0hp_234", Verdict::Ball),
+    ("cwru_de12k_or021at6_0hp_234_fe", Verdict::Healthy),
+    ("cwru_de12k_or021at6_1hp_235", Verdict::Healthy),
+    ("cwru_de12k_or021at6_1hp_235_fe", Verdict::Healthy),
+    ("cwru_normal48k_0hp_097", Verdict::Healthy),
+    ("cwru_normal48k_0hp_097_fe", Verdict::Healthy),
+];
+
+#[test]
+fn textbook_comparator_gives_its_numpy_peers_verdicts() {
+    let all = records();
+    if all.is_empty() {
+        return;
+    }
+    let method = TextbookEnvelope::new(BearingKinematics::skf_6205());
+    for (peer, seconds) in [
+        (&TEXTBOOK_PEER_FULL, None),
+        (&TEXTBOOK_PEER_SHORT, Some(0.1)),
+    ] {
+        let length = |n: usize, fs: f64| seconds.map_or(n, |s: f64| ((s * fs) as usize).max(256));
+        // Per channel: the healthy record's pieces as long as the records diagnosed.
+        let thresholds = |fan_end: bool| {
+            let healthy = all
+                .iter()
+                .find(|r| r.fault == "normal" && r.fan_end == fan_end)
+                .expect("the healthy record");
+            let (x, fs) = samples(healthy);
+            let pieces: Vec<&[f64]> = x.chunks_exact(length(x.len(), fs).min(x.len())).collect();
+            method.calibrate(&pieces, fs, healthy.rpm / 60.0).unwrap()
+        };
+        let t = [thresholds(false), thresholds(true)];
+        for (name, want) in peer.iter() {
+            let r = all
+                .iter()
+                .find(|r| r.name == *name)
+                .unwrap_or_else(|| panic!("{name} is not in the manifest"));
+            let (mut x, fs) = samples(r);
+            x.truncate(length(x.len(), fs));
+            let lines = method.indicators(&x, fs, r.rpm / 60.0).unwrap();
+            let (got, margins) = t[usize::from(r.fan_end)].verdict(&lines);
+            assert_eq!(got, *want, "{name} ({seconds:?} s): margins {margins:?}");
+        }
     }
 }
 
