@@ -155,6 +155,7 @@ pub fn fused_figure(
     unit: &str,
 ) -> Result<(), PlotError> {
     use featureplot::methods::envelope::LineOffset;
+    use featureplot::pipeline::CALIBRATED;
     use featureplot::FaultKind;
     let d = &report.decision;
     let duration = signal.len() as f64 / fs;
@@ -258,8 +259,22 @@ pub fn fused_figure(
         )));
     }
     let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+    // Thresholds other than the calibrated defaults came from a healthy recording.
+    let own_thresholds = report.methods.iter().any(|m| {
+        m.faults
+            .iter()
+            .any(|f| f.threshold != CALIBRATED.get(m.method, f.kind))
+    });
     panels.push(Panel::Margins(MarginPlot {
-        title: format!("margins (score / threshold): verdict {}", d.verdict.name()),
+        title: format!(
+            "margins (score / threshold{}): verdict {}",
+            if own_thresholds {
+                ", thresholds from the healthy recording"
+            } else {
+                ""
+            },
+            d.verdict.name()
+        ),
         y_label: "margin".into(),
         categories: kinds.iter().map(|k| k.name().replace('_', " ")).collect(),
         groups: report
