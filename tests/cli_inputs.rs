@@ -474,6 +474,29 @@ fn calibrating_on_a_healthy_recording() {
         "{extra}"
     );
     assert_eq!(v["verdict"], "outer_race", "{v}");
+    // A healthy recording shorter than the record: one piece, and a warning.
+    let short_path = temp("healthy_short.f32");
+    std::fs::write(
+        &short_path,
+        healthy[..24_000]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<u8>>(),
+    )
+    .unwrap();
+    let mut args = vec!["diagnose", record.as_str()];
+    args.extend(DIAG);
+    args.extend([
+        "--calibrate-on",
+        &short_path,
+        "--calibrate-fs",
+        "24000",
+        "--json",
+    ]);
+    let (code, out, err) = machdiag(&args);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(json(&out)["calibration"]["pieces"], 1);
+    assert!(err.contains("shorter than the record"), "{err}");
     // Neighbours: a rate that is no integer multiple, a false alarm outside (0, 1), the
     // feature plot (it takes --baseline), and --calibrate-fs without --calibrate-on.
     let base = [

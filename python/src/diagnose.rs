@@ -305,6 +305,18 @@ pub fn diagnose(
                     )
                 })
                 .map_err(value_error)?;
+            if c.shorter_than(samples.len()) {
+                user_warning(
+                    py,
+                    &format!(
+                        "the healthy recording ({:.3} s) is shorter than x ({:.3} s): its \
+                         scores understate a longer healthy record's, so the false alarm can \
+                         exceed false_alarm; give one at least as long",
+                        c.piece_len as f64 / fs,
+                        samples.len() as f64 / fs
+                    ),
+                )?;
+            }
             pipeline.thresholds = c.thresholds;
             Some(c)
         }

@@ -141,6 +141,8 @@ def test_healthy_calibration_equals_command_line(tmp_path):
     assert max(thresholds) <= 20.0 and min(thresholds) < 20.0
     with pytest.raises(ValueError, match="false-alarm"):
         machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", healthy=healthy, false_alarm=0.0)
+    with pytest.warns(UserWarning, match="shorter than x"):
+        machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", healthy=healthy[:2000])
     with pytest.raises(ValueError, match="healthy_rpm"):
         machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205", healthy=healthy, healthy_rpm=-1.0)
 

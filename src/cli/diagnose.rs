@@ -254,6 +254,15 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         None => None,
         Some(path) => {
             let c = calibrate(&args, path, &pipeline, samples.len(), fs)?;
+            if c.shorter_than(samples.len()) {
+                eprintln!(
+                    "warning: the healthy recording ({:.3} s) is shorter than the record ({:.3} s): \
+                     its scores understate a longer healthy record's, so the false alarm can \
+                     exceed --false-alarm; give one at least as long",
+                    c.piece_len as f64 / fs,
+                    samples.len() as f64 / fs
+                );
+            }
             pipeline.thresholds = c.thresholds;
             Some((path.display().to_string(), c))
         }

@@ -145,6 +145,15 @@ impl BearingDiagnosis {
     }
 }
 
+impl HealthyCalibration {
+    /// Whether the healthy recording was shorter than the record: its one piece's scores
+    /// then understate a longer healthy record's (a periodic component's evidence grows
+    /// with the record's length), and the false alarm can exceed the one asked for.
+    pub fn shorter_than(&self, record_len: usize) -> bool {
+        self.piece_len < record_len
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::pipeline::{BearingDiagnosis, ShaftSpeed};
