@@ -1,7 +1,7 @@
 //! The textbook squared-envelope method, kept as the comparator of the fused diagnosis: the
-//! signal band-passed to a fixed 2–8 kHz band (Randall & Antoni 2011, §3: the band where
-//! bearing impacts excite structural resonances on most machines), its squared envelope
-//! spectrum, and for each fault the largest line within the fault frequency's first
+//! signal band-passed to a fixed 2–8 kHz band (a fixed high band where bearing impacts
+//! excite structural resonances on many machines, chosen without looking at the record;
+//! clipped at the Nyquist frequency), its squared envelope spectrum, and for each fault the largest line within the fault frequency's first
 //! harmonic window (speed uncertainty widened by the rolling elements' slip). No whitening,
 //! no harmonics, no sidebands, no band search.
 //!
