@@ -8,7 +8,7 @@ use machdiag::featureplot::pipeline::checks::signal_warnings;
 use machdiag::featureplot::pipeline::{
     BearingDiagnosis, DiagnosisReport, HealthyCalibration, ShaftSpeed,
 };
-use machdiag::featureplot::preprocess::decimate;
+use machdiag::featureplot::preprocess::{decimate, decimation_factor};
 use machdiag::featureplot::{
     AnalysisResult, Baseline, BearingAnalysis, BearingKinematics, DiagnosisConfig, Feature, Verdict,
 };
@@ -315,16 +315,13 @@ fn calibrate(
     input.fs = args.calibrate_fs.or(args.input.fs);
     let (mut healthy, hfs) = load(path, &input)?;
     if hfs != fs {
-        let ratio = hfs / fs;
-        let factor = ratio.round();
-        if factor >= 2.0 && (ratio - factor).abs() < 1e-9 * ratio {
-            healthy = decimate(&healthy, factor as usize)?;
-        } else {
+        let Some(factor) = decimation_factor(hfs, fs) else {
             return Err(CliError::Usage(format!(
                 "--calibrate-on {}: sampled at {hfs} Hz, the recording at {fs} Hz; give one at the same rate or an integer multiple of it",
                 path.display()
             )));
-        }
+        };
+        healthy = decimate(&healthy, factor)?;
     }
     let mut healthy_pipeline = pipeline.clone();
     if let Some(rpm) = args.calibrate_rpm {

@@ -9,7 +9,7 @@ use crate::error::FeatureError;
 use crate::feature_plot::{FeaturePlot, FeaturePlotter, SegmentRange};
 use crate::features::Feature;
 use crate::kinematics::{BearingKinematics, FaultFrequencies};
-use crate::preprocess::Preprocessing;
+use crate::preprocess::{decimation_factor, Preprocessing};
 use crate::spectral::{select_envelope_band, squared_envelope_spectrum, welch_psd, Spectrum};
 
 /// A healthy reference recording.
@@ -224,13 +224,7 @@ impl BearingAnalysis {
             Some(b) => {
                 FeatureError::check_fs(b.fs)?;
                 let mut pre = self.preprocessing.clone();
-                let ratio = b.fs / fs_used;
-                let factor = ratio.round();
-                pre.decimation = if factor >= 2.0 && (ratio - factor).abs() < 1e-9 * ratio {
-                    factor as usize
-                } else {
-                    1
-                };
+                pre.decimation = decimation_factor(b.fs, fs_used).unwrap_or(1);
                 let (base_plot, _) = self.plot_signal(b.samples, b.fs, &pre, &regions)?;
                 Some(plot.residual(&base_plot)?)
             }

@@ -223,6 +223,15 @@ fn bessel_i0(x: f64) -> f64 {
     sum
 }
 
+/// The factor k ≥ 2 by which a recording at `from_hz` is decimated to `to_hz`, when
+/// `from_hz` is an integer multiple of it (to 10⁻⁹ relative); `None` otherwise (equal rates
+/// included).
+pub fn decimation_factor(from_hz: f64, to_hz: f64) -> Option<usize> {
+    let ratio = from_hz / to_hz;
+    let factor = ratio.round();
+    (factor >= 2.0 && (ratio - factor).abs() < 1e-9 * ratio).then_some(factor as usize)
+}
+
 /// Decimates by an integer factor: zero-phase FIR anti-alias filter ([`decimation_filter`],
 /// centred so there is no delay; the signal is mirrored at both ends to avoid edge
 /// transients), then every `factor`-th sample.

@@ -171,3 +171,19 @@ fn derivative_gain_is_the_backward_difference_transfer_function() {
         }
     }
 }
+
+#[test]
+fn decimation_factor_is_an_integer_rate_ratio_of_two_or_more() {
+    use featureplot::preprocess::decimation_factor;
+    assert_eq!(decimation_factor(48_000.0, 12_000.0), Some(4));
+    assert_eq!(decimation_factor(97_656.0, 48_828.0), Some(2));
+    assert_eq!(decimation_factor(12_000.0, 12_000.0), None);
+    assert_eq!(decimation_factor(44_100.0, 12_000.0), None);
+    assert_eq!(decimation_factor(12_000.0, 48_000.0), None);
+    // Within 10⁻⁹ of an integer ratio counts, beyond it does not.
+    assert_eq!(
+        decimation_factor(48_000.0 * (1.0 + 1e-12), 12_000.0),
+        Some(4)
+    );
+    assert_eq!(decimation_factor(48_000.0 * (1.0 + 1e-6), 12_000.0), None);
+}
