@@ -84,6 +84,28 @@ pub fn calibration_json(source: &str, c: &HealthyCalibration) -> Value {
     })
 }
 
+/// The warning for a healthy recording shorter than the record it calibrates
+/// ([`HealthyCalibration::shorter_than`]), or `None`: `record` names the record and
+/// `option` the false-alarm setting in the caller's words (`the record` / `--false-alarm`
+/// on the command line, `x` / `false_alarm` in Python).
+pub fn shorter_healthy_warning(
+    c: &HealthyCalibration,
+    record_len: usize,
+    fs: f64,
+    record: &str,
+    option: &str,
+) -> Option<String> {
+    c.shorter_than(record_len).then(|| {
+        format!(
+            "the healthy recording ({:.3} s) is shorter than {record} ({:.3} s): its scores \
+             understate a longer healthy record's, so the false alarm can exceed {option}; give \
+             one at least as long",
+            c.piece_len as f64 / fs,
+            record_len as f64 / fs
+        )
+    })
+}
+
 /// The document for a constant record (`"verdict": "no_signal"`, schema 2): `mean` is the
 /// constant value.
 pub fn no_signal_json(source: &str, samples: usize, fs: f64, mean: f64) -> Value {

@@ -9,7 +9,9 @@ use machdiag::featureplot::pipeline::{
 };
 use machdiag::featureplot::FeatureError;
 use machdiag::figures::fused_figure;
-use machdiag::report::{calibration_json, figure_title, fused_json, no_signal_json};
+use machdiag::report::{
+    calibration_json, figure_title, fused_json, no_signal_json, shorter_healthy_warning,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -305,17 +307,8 @@ pub fn diagnose(
                     )
                 })
                 .map_err(value_error)?;
-            if c.shorter_than(samples.len()) {
-                user_warning(
-                    py,
-                    &format!(
-                        "the healthy recording ({:.3} s) is shorter than x ({:.3} s): its \
-                         scores understate a longer healthy record's, so the false alarm can \
-                         exceed false_alarm; give one at least as long",
-                        c.piece_len as f64 / fs,
-                        samples.len() as f64 / fs
-                    ),
-                )?;
+            if let Some(w) = shorter_healthy_warning(&c, samples.len(), fs, "x", "false_alarm") {
+                user_warning(py, &w)?;
             }
             pipeline.thresholds = c.thresholds;
             Some(c)

@@ -15,6 +15,7 @@ use machdiag::featureplot::{
 use machdiag::figures::{diagnosis_figure, fused_figure};
 use machdiag::report::{
     calibration_json, feature_plot_json, figure_title, fused_json, no_signal_json,
+    shorter_healthy_warning,
 };
 use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
 
@@ -254,14 +255,10 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         None => None,
         Some(path) => {
             let c = calibrate(&args, path, &pipeline, samples.len(), fs)?;
-            if c.shorter_than(samples.len()) {
-                eprintln!(
-                    "warning: the healthy recording ({:.3} s) is shorter than the record ({:.3} s): \
-                     its scores understate a longer healthy record's, so the false alarm can \
-                     exceed --false-alarm; give one at least as long",
-                    c.piece_len as f64 / fs,
-                    samples.len() as f64 / fs
-                );
+            if let Some(w) =
+                shorter_healthy_warning(&c, samples.len(), fs, "the record", "--false-alarm")
+            {
+                eprintln!("warning: {w}");
             }
             pipeline.thresholds = c.thresholds;
             Some((path.display().to_string(), c))
