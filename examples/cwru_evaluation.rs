@@ -215,8 +215,8 @@ fn calibrate_on(pieces: &[Vec<f64>], shaft_hz: f64, alpha: f64) -> HealthyCalibr
 /// set, like the textbook method's, just above the largest score of the healthy pieces (at
 /// least 1 bit, 0.1 for the feature plot, so that a threshold stays positive; just above
 /// since the decision detects at a margin ≥ 1, the textbook method above 1).
-fn calibrate_fused(pieces: &[Vec<f64>], shaft_hz: f64) -> Thresholds {
-    let max = calibrate_on(pieces, shaft_hz, FALSE_ALARM).healthy_max;
+fn at_healthy_max(c: &HealthyCalibration) -> Thresholds {
+    let max = c.healthy_max;
     let above = |v: f64, floor: f64| (v * (1.0 + 1e-9)).max(floor);
     Thresholds {
         envelope_whitened: max.envelope_whitened.map(|v| above(v, 1.0)),
@@ -263,19 +263,19 @@ fn main() {
             .collect()
     };
     let shaft_hz = healthy_rpm / 60.0;
-    let textbook_thresholds: Vec<TextbookThresholds> = baselines
+    // Per channel, the healthy pieces scored once: the textbook thresholds, and the library's
+    // calibration (featureplot::pipeline::calibration, α = 0.01 per record), whose healthy
+    // maxima also give the operating-point diagnostic.
+    let channel_pieces: Vec<Vec<Vec<f64>>> = baselines.iter().map(|h| pieces_of(h)).collect();
+    let textbook_thresholds: Vec<TextbookThresholds> = channel_pieces
         .iter()
-        .map(|healthy| calibrate_textbook(&pieces_of(healthy), shaft_hz))
+        .map(|pieces| calibrate_textbook(pieces, shaft_hz))
         .collect();
-    let healthy_thresholds: Vec<Thresholds> = baselines
+    let calibrated: Vec<HealthyCalibration> = channel_pieces
         .iter()
-        .map(|healthy| calibrate_fused(&pieces_of(healthy), shaft_hz))
+        .map(|pieces| calibrate_on(pieces, shaft_hz, FALSE_ALARM))
         .collect();
-    // The library's calibration (featureplot::pipeline::calibration), α = 0.01 per record.
-    let calibrated: Vec<HealthyCalibration> = baselines
-        .iter()
-        .map(|h| calibrate_on(&pieces_of(h), shaft_hz, FALSE_ALARM))
-        .collect();
+    let healthy_thresholds: Vec<Thresholds> = calibrated.iter().map(at_healthy_max).collect();
     for (channel, c) in ["drive end", "fan end"].iter().zip(&calibrated) {
         println!(
             "calibrated on the healthy {channel}: {} pieces of {} samples, +{:.2} bits, thresholds {:?}",
@@ -285,8 +285,7 @@ fn main() {
     // What those calibrations cost on healthy data they did not see: thresholds from the
     // even pieces of each healthy record, the odd pieces diagnosed.
     let mut held_out = Vec::new();
-    for (channel, healthy) in ["drive end", "fan end"].iter().zip(&baselines) {
-        let pieces = pieces_of(healthy);
+    for (channel, pieces) in ["drive end", "fan end"].iter().zip(channel_pieces) {
         if pieces.len() < 4 {
             continue;
         }
@@ -297,8 +296,9 @@ fn main() {
         let even: Vec<Vec<f64>> = even.into_iter().map(|p| p.1).collect();
         let odd: Vec<Vec<f64>> = odd.into_iter().map(|p| p.1).collect();
         let textbook = calibrate_textbook(&even, shaft_hz);
-        let fused = calibrate_fused(&even, shaft_hz);
-        let library = calibrate_on(&even, shaft_hz, FALSE_ALARM).thresholds;
+        let even_calibration = calibrate_on(&even, shaft_hz, FALSE_ALARM);
+        let fused = at_healthy_max(&even_calibration);
+        let library = even_calibration.thresholds;
         let flags = |thresholds: Thresholds, piece: &[f64]| -> usize {
             let mut pipeline =
                 BearingDiagnosis::new(BearingKinematics::skf_6205(), ShaftSpeed::nominal(shaft_hz));
