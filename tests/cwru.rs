@@ -54,6 +54,13 @@ fn records() -> Vec<CwruRecord> {
     }
 }
 
+/// The manifest's record `name`.
+fn by_name<'a>(all: &'a [CwruRecord], name: &str) -> &'a CwruRecord {
+    all.iter()
+        .find(|r| r.name == name)
+        .unwrap_or_else(|| panic!("{name} is not in the manifest"))
+}
+
 /// The record decimated to 12 kHz when it is the 48 kHz baseline.
 fn samples(record: &CwruRecord) -> (Vec<f64>, f64) {
     let x = cwru_samples(&cwru_dir(), record).unwrap();
@@ -104,10 +111,7 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
         return;
     }
     for name in PEER_RIGHT {
-        let r = all
-            .iter()
-            .find(|r| r.name == name)
-            .unwrap_or_else(|| panic!("{name} is not in the manifest"));
+        let r = by_name(&all, name);
         let (x, fs) = samples(r);
         let want = match r.fault.as_str() {
             "normal" => Verdict::Healthy,
@@ -238,10 +242,7 @@ fn textbook_comparator_gives_its_numpy_peers_verdicts() {
         };
         let t = [thresholds(false), thresholds(true)];
         for (name, want) in peer.iter() {
-            let r = all
-                .iter()
-                .find(|r| r.name == *name)
-                .unwrap_or_else(|| panic!("{name} is not in the manifest"));
+            let r = by_name(&all, name);
             let (mut x, fs) = samples(r);
             x.truncate(length(x.len(), fs));
             let lines = method.indicators(&x, fs, r.rpm / 60.0).unwrap();

@@ -121,17 +121,15 @@ impl BearingDiagnosis {
                 CALIBRATED.get(m, kind)
             }
         };
+        // Thresholds' arrays are indexed as `fault_index`: inner race, outer race, ball.
         let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
         let thresholds = Thresholds {
-            envelope_whitened: kinds.map(|k| {
-                threshold(
-                    Method::EnvelopeWhitened,
-                    k,
-                    max.envelope_whitened[fault_index(k)],
-                )
+            envelope_whitened: std::array::from_fn(|i| {
+                threshold(Method::EnvelopeWhitened, kinds[i], max.envelope_whitened[i])
             }),
-            envelope_bands: kinds
-                .map(|k| threshold(Method::EnvelopeBands, k, max.envelope_bands[fault_index(k)])),
+            envelope_bands: std::array::from_fn(|i| {
+                threshold(Method::EnvelopeBands, kinds[i], max.envelope_bands[i])
+            }),
             feature_plot: CALIBRATED.feature_plot,
         };
         Ok(HealthyCalibration {
