@@ -39,7 +39,7 @@
 //! # Ok::<(), featureplot::FeatureError>(())
 //! ```
 
-use crate::diagnosis::{FaultKind, Verdict};
+use crate::diagnosis::{median, FaultKind, Verdict};
 use crate::error::FeatureError;
 use crate::kinematics::BearingKinematics;
 use crate::pipeline::SLIP;
@@ -140,14 +140,9 @@ impl TextbookEnvelope {
         let (lo, hi) = self.band_hz;
         let spectrum = squared_envelope_spectrum(signal, fs, lo, hi, 3.0 * highest)?;
         let values = &spectrum.values;
-        let mut sorted: Vec<f64> = values[1..].to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let floor = match sorted.len() {
-            0 => 0.0,
-            n if n % 2 == 1 => sorted[n / 2],
-            n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
-        };
-        if floor <= 0.0 {
+        // NaN for a spectrum of the DC bin alone (a record far too short).
+        let floor = median(&values[1..]);
+        if floor.is_nan() || floor <= 0.0 {
             return Err(FeatureError::InvalidSetting {
                 name: "squared envelope spectrum median (a constant record?)",
                 value: floor,
@@ -273,6 +268,8 @@ mod tests {
         assert_eq!(verdict, Verdict::Healthy);
         assert!(margins.iter().all(|&m| (m - 1.0).abs() < 1e-15));
         assert!(method.indicators(&[1.0; 4096], fs, 30.0).is_err());
+        // Too short for a single envelope line beyond DC: an error, not a panic.
+        assert!(method.indicators(&noise[..16], fs, 30.0).is_err());
         assert!(method.calibrate(&[], fs, 30.0).is_err());
     }
 }
