@@ -97,4 +97,15 @@ pub(crate) mod test_signals {
             })
             .collect()
     }
+
+    /// `n` standard Gaussian values (Box–Muller on pairs of [`uniform`] values).
+    pub fn gaussian(n: usize, state: u64) -> Vec<f64> {
+        let u = uniform(2 * n, state);
+        u.chunks_exact(2)
+            .map(|p| {
+                let (a, b) = ((p[0] + 0.5).max(1e-300), p[1] + 0.5);
+                (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+            })
+            .collect()
+    }
 }

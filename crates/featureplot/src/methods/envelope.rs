@@ -837,16 +837,7 @@ mod tests {
         assert_eq!(window_max_bits(0.5, 3.0), 0.0);
     }
 
-    /// A pseudo-random Gaussian sequence (xorshift + Box–Muller), independent of `rand`.
-    fn gaussian(n: usize, state: u64) -> Vec<f64> {
-        let u = crate::test_signals::uniform(2 * n, state);
-        u.chunks_exact(2)
-            .map(|p| {
-                let (a, b) = ((p[0] + 0.5).max(1e-300), p[1] + 0.5);
-                (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-            })
-            .collect()
-    }
+    use crate::test_signals::gaussian;
 
     #[test]
     fn noise_envelope_floor_is_calibrated() {

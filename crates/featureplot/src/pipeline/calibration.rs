@@ -157,23 +157,15 @@ mod tests {
     use crate::pipeline::{BearingDiagnosis, ShaftSpeed};
     use crate::{BearingKinematics, Verdict};
 
-    fn gaussian(n: usize, seed: u64) -> Vec<f64> {
-        let u = crate::test_signals::uniform(2 * n, seed);
-        // Box–Muller on pairs of uniforms in (0, 1].
-        (0..n)
-            .map(|i| {
-                let (a, b) = (u[2 * i] + 0.5, u[2 * i + 1] + 0.5);
-                (-2.0 * (1.0 - a).max(1e-300).ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-            })
-            .collect()
-    }
+    use crate::test_signals::gaussian;
 
-    /// On white noise the calibrated thresholds flag at most about α of new noise records:
-    /// 400 records of 0.25 s at 12 kHz with α = 0.05 expect at most 20 (binomial σ 4.4);
-    /// the test allows 36 (3.6 σ). Measured when written: 11 (the rule is conservative:
-    /// Bonferroni over six thresholds that are not independent); the healthy maxima
-    /// themselves as thresholds flagged 25, thresholds the extra bits below them (a sign
-    /// error) 53.
+    /// On white noise the calibrated thresholds flag about α of new noise records: 400
+    /// records of 0.25 s at 12 kHz with α = 0.05 expect about 20 (binomial σ 4.4); the test
+    /// allows 36 (3.6 σ). The thresholds are random too, so the test also pools ten
+    /// calibration draws of 100 records each. Measured when written (`cargo test --release
+    /// -p featureplot calibrated_thresholds -- --nocapture` prints them): 26 of 400, and 56
+    /// of 1,000 over the draws (1–12 per draw); the healthy maxima themselves as thresholds
+    /// flagged 67 of 400, thresholds the extra bits below them (a sign error) 125.
     #[test]
     fn calibrated_thresholds_flag_about_the_false_alarm_asked_for() {
         let fs = 12_000.0;
@@ -201,6 +193,27 @@ mod tests {
             "{:?}",
             cal.thresholds
         );
+        // Averaged over calibration draws: ten healthy recordings, 100 new records each;
+        // 1,000 records expect about 50 (σ 6.9), the test allows 75 (3.6 σ).
+        let per_draw: Vec<usize> = (0..10)
+            .map(|draw| {
+                let healthy = gaussian(40 * len, 100 + draw);
+                let mut p = calibrated.clone();
+                p.thresholds = pipeline
+                    .calibrate_on_healthy(&healthy, fs, len, 0.05)
+                    .unwrap()
+                    .thresholds;
+                (0..100)
+                    .filter(|&i| {
+                        let x = gaussian(len, 50_000 + 1_000 * draw + i);
+                        p.run(&x, fs).unwrap().decision.verdict != Verdict::Healthy
+                    })
+                    .count()
+            })
+            .collect();
+        let pooled: usize = per_draw.iter().sum();
+        eprintln!("one draw: {flagged} of 400; ten draws: {pooled} of 1000 {per_draw:?}");
+        assert!(pooled <= 75, "{pooled} of 1000 ({per_draw:?})");
     }
 
     #[test]
