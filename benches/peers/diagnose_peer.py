@@ -308,14 +308,20 @@ def decimate4(x, factor=4):
     return y[::factor]
 
 
+def load_record(folder, r):
+    """A manifest row's samples, the 48 kHz baseline decimated to 12 kHz: (x, fs)."""
+    x = np.fromfile(os.path.join(folder, r["name"] + ".f32"), dtype="<f4").astype(float)
+    fs = float(r["sampling_hz"])
+    if fs == 48000:
+        x, fs = decimate4(x), 12000.0
+    return x, fs
+
+
 def cwru(folder):
     rows = list(csv.DictReader(open(os.path.join(folder, "manifest.csv"))))
     right = 0
     for r in rows:
-        x = np.fromfile(os.path.join(folder, r["name"] + ".f32"), dtype="<f4").astype(float)
-        fs = float(r["sampling_hz"])
-        if fs == 48000:
-            x, fs = decimate4(x), 12000.0
+        x, fs = load_record(folder, r)
         verdict, m = diagnose(x, fs, float(r["rpm"]) / 60, SKF6205)
         label = {"normal": "healthy", "inner": "inner_race", "outer": "outer_race", "ball": "ball"}[r["fault"]]
         right += verdict == label
@@ -358,17 +364,10 @@ def textbook_indicators(x, fs, shaft_hz, g):
 def textbook(folder, seconds):
     rows = list(csv.DictReader(open(os.path.join(folder, "manifest.csv"))))
 
-    def load(r):
-        x = np.fromfile(os.path.join(folder, r["name"] + ".f32"), dtype="<f4").astype(float)
-        fs = float(r["sampling_hz"])
-        if fs == 48000:
-            x, fs = decimate4(x), 12000.0
-        return x, fs
-
     thresholds = {}
     for r in rows:
         if r["fault"] == "normal":
-            x, fs = load(r)
+            x, fs = load_record(folder, r)
             piece = len(x) if seconds is None else max(int(seconds * fs), 256)
             pieces = [x[i:i + piece] for i in range(0, len(x) - piece + 1, piece)]
             thresholds[r["name"].endswith("_fe")] = np.max(
@@ -376,7 +375,7 @@ def textbook(folder, seconds):
     right = 0
     names = ["inner_race", "outer_race", "ball"]
     for r in rows:
-        x, fs = load(r)
+        x, fs = load_record(folder, r)
         if seconds is not None:
             x = x[: max(int(seconds * fs), 256)]
         m = textbook_indicators(x, fs, float(r["rpm"]) / 60, SKF6205) / thresholds[r["name"].endswith("_fe")]
