@@ -116,13 +116,9 @@ fn real_healthy() -> Vec<PipelineScores> {
     out
 }
 
-/// The indicators of one healthy record: `[feature plot, envelope, Welch, residual feature
-/// plot against a second healthy record of the same machine]`, each with one
-/// value per region (empty when a short record cannot resolve every region); and the fused
-/// pipeline's scores of the same record.
-/// The synthetic healthy machine of `seed`: its signal's settings, bearing, rate and shaft
-/// speed.
-fn machine(seed: u64) -> (SyntheticBearing, BearingKinematics, f64, f64) {
+/// The synthetic healthy machine of `seed`: its signal's settings (bearing, rate and shaft
+/// speed among them).
+fn machine(seed: u64) -> SyntheticBearing {
     let mut rng = StdRng::seed_from_u64(seed);
     let bearings = [
         BearingKinematics::mb_er16k(),
@@ -145,7 +141,7 @@ fn machine(seed: u64) -> (SyntheticBearing, BearingKinematics, f64, f64) {
     if rng.random::<bool>() {
         s.random_impacts = Some((rng.random_range(2.0..300.0), rng.random_range(0.1..2.0)));
     }
-    (s, bearing, fs, shaft)
+    s
 }
 
 /// Pieces of the healthy recording the calibration check cuts per machine.
@@ -159,7 +155,8 @@ const CALIBRATION_ALPHA: f64 = 0.01;
 /// what flagged it (`None` when healthy), `None` when the pipeline cannot run on it (a
 /// record too short).
 fn calibration_flags(seed: u64) -> Option<Option<String>> {
-    let (s, bearing, fs, shaft) = machine(seed);
+    let s = machine(seed);
+    let (bearing, fs, shaft) = (s.kinematics, s.fs, s.shaft_hz);
     let mut long = s.clone().with_seed(seed ^ 0x2545_f491);
     long.duration_s = CALIBRATION_PIECES * s.duration_s;
     let healthy = long.generate().ok()?;
@@ -185,8 +182,13 @@ fn calibration_flags(seed: u64) -> Option<Option<String>> {
     }))
 }
 
+/// The indicators of one healthy record: `[feature plot, envelope, Welch, residual feature
+/// plot against a second healthy record of the same machine]`, each with one
+/// value per region (empty when a short record cannot resolve every region); and the fused
+/// pipeline's scores of the same record.
 fn record(seed: u64) -> (Indicators, Vec<PipelineScores>) {
-    let (s, bearing, fs, shaft) = machine(seed);
+    let s = machine(seed);
+    let (bearing, fs, shaft) = (s.kinematics, s.fs, s.shaft_hz);
     let signal = s.generate().expect("valid synthetic settings");
     // The same machine recorded again (other noise, phases and shocks): a healthy baseline.
     let baseline = s
