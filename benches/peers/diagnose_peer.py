@@ -11,7 +11,9 @@ and pipeline/decision.rs, not from the Rust code:
   scored and the best kept, less log2(combs); -log2 p less log2(independent fundamentals)
   less log2(bands);
   threshold 20 bits; the primary fault the one keeping its support without the other
-  detected faults' lines; a second fault reported with own margin >= 1 and >= 1/4 of the first.
+  detected faults' lines (when none does, the largest margin among the faults each of whose
+  comb harmonics alone reaches the threshold, else the largest margin); a second fault
+  reported with own margin >= 1 and >= 1/4 of the first.
 
 The feature plot (the Rust pipeline's third voice) is not part of the peer.
 
@@ -180,6 +182,7 @@ def score(step, z, res, search, excluded=()):
         cand = np.minimum(lo + np.arange(int(np.ceil((hi - lo) / df)) + 1) * df, hi)
         total = np.zeros_like(cand)
         used = np.zeros_like(cand)
+        per_line = []
         zmask = z.copy()
         freqs = np.arange(len(z)) * step
         for a, b in excluded:
@@ -203,12 +206,18 @@ def score(step, z, res, search, excluded=()):
             bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)
             total += np.where(valid, np.maximum(bits, 0) * LN2, 0.0)
             used += valid
+            per_line.append((o, np.where(valid, np.maximum(bits, 0), 0.0)))
         s = np.array([fisher_bits(int(u), t) if u > 0 else 0.0 for u, t in zip(used, total)])
         j = int(np.argmax(s))
         val = s[j] - np.log2(max((hi - lo) * top / res, 1.0))
         if best is None or val > best[0]:
-            best = (val, cand[j])
-    return best[0] - np.log2(len(cs)), best[1]
+            best = (val, cand[j], [(o, b[j]) for o, b in per_line])
+    return best[0] - np.log2(len(cs)), best[1], best[2]
+
+
+def weakest_harmonic(lines):
+    """The smallest bits among a comb's periodic lines (h*f, or h*FTF for the cage comb)."""
+    return min((b for o, b in lines if o in ("h", "cage")), default=0.0)
 
 
 def explained(search, f, res):
@@ -257,11 +266,16 @@ def diagnose(x, fs, shaft_hz, g):
     cost = np.log2(len(bands))
     margins = {}
     for s in searches:
-        whole = score(*spectra[0], s)[0] / THRESHOLD
+        w = score(*spectra[0], s)
+        whole = w[0] / THRESHOLD
         scored = [score(*sp, s) for sp in spectra]
-        b = int(np.argmax([v for v, _ in scored]))
+        b = int(np.argmax([v[0] for v in scored]))
+        # How complete the comb is: its weakest harmonic against the threshold, the better of
+        # the two methods.
+        complete = max(weakest_harmonic(w[2]), weakest_harmonic(scored[b][2])) / THRESHOLD
         margins[s[0]] = dict(margin=max(whole, (scored[b][0] - cost) / THRESHOLD), band=b,
-                             whole=whole, bands=(scored[b][0] - cost) / THRESHOLD)
+                             whole=whole, bands=(scored[b][0] - cost) / THRESHOLD,
+                             complete=complete)
     order = sorted(margins, key=lambda k: -margins[k]["margin"])
     if margins[order[0]]["margin"] < 1:
         return "healthy", margins
@@ -279,10 +293,12 @@ def diagnose(x, fs, shaft_hz, g):
     detected = [k for k in order if margins[k]["margin"] >= 1]
     primary = detected[0]
     if len(detected) > 1:
-        for k in detected:
-            if min(own(k, o) for o in detected if o != k) >= 1:
-                primary = k
-                break
+        supported = next((k for k in detected
+                          if min(own(k, o) for o in detected if o != k) >= 1), None)
+        # None keeps its support: their lines explain one another; the largest margin among
+        # the faults each of whose harmonics alone reaches the threshold.
+        complete = next((k for k in detected if margins[k]["complete"] >= 1), None)
+        primary = supported or complete or detected[0]
     reported = [primary]
     for k in detected:
         if k == primary:

@@ -156,3 +156,60 @@ fn an_outer_race_fault_with_unequal_balls_is_not_a_ball_fault() {
         .unwrap();
     assert_eq!(r.verdict(), Verdict::OuterRace, "{:?}", r.decision);
 }
+
+#[test]
+fn inner_race_faults_of_a_6203_are_inner_race() {
+    // On the SKF 6203 every fault frequency lies near a shaft harmonic (BPFI 4.95 f_r,
+    // BPFO 3.05 f_r, 2·BSF 3.99 f_r), and an inner-race fault fills its envelope with shaft
+    // harmonics and sidebands (the load zone turns with the shaft): the feature plot then
+    // peaks in the outer-race and ball regions (at 3 f_r and 4 f_r). Before the feature
+    // plot stopped counting as support of a fault's own, these records came out as
+    // `outer_race` (12 kHz, 2 s: 3 of the 12 below; 48 kHz, 10 s, amplitude 1: 5 of 6) or
+    // `multiple`.
+    let bearing = BearingKinematics::skf_6203();
+    let mut wrong = Vec::new();
+    for (fs, duration, amplitude) in [(12_000.0, 2.0, 1.0), (12_000.0, 2.0, 3.0)] {
+        for seed in 0..6u64 {
+            let x = SyntheticBearing::new(bearing, 29.5, fs, duration)
+                .with_fault(FaultKind::InnerRace, amplitude)
+                .with_seed(seed)
+                .generate()
+                .unwrap();
+            let r = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(29.5))
+                .run(&x, fs)
+                .unwrap();
+            if r.verdict() != Verdict::InnerRace {
+                wrong.push((fs, amplitude, seed, r.verdict()));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:?}");
+}
+
+#[test]
+fn outer_race_faults_of_a_6203_are_not_ball_faults() {
+    // 4·BPFO of a 6203 lies 2 % above the third harmonic of 2·BSF: a ball comb finds that one
+    // strong line (its other harmonics at the noise floor) and outscores the outer race's own
+    // comb, and every fault of a 6203 explains the others' lines (its fault frequencies lie
+    // near shaft harmonics), so no detected fault keeps support of its own. The decision
+    // then takes the largest margin among the faults each of whose harmonics alone reaches
+    // the threshold. Before that rule one of these three records was called `ball` with a
+    // margin of 190 (`cargo run --release --example synthetic_isolation` found it).
+    let bearing = BearingKinematics::skf_6203();
+    let (fs, shaft) = (48_000.0, 29.95);
+    let mut wrong = Vec::new();
+    for seed in 0..3u64 {
+        let mut s = SyntheticBearing::new(bearing, shaft, fs, 4.0)
+            .with_fault(FaultKind::OuterRace, 3.0)
+            .with_seed(seed);
+        s.resonance_hz = 0.08 * fs;
+        let x = s.generate().unwrap();
+        let r = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft * 1.01))
+            .run(&x, fs)
+            .unwrap();
+        if r.verdict() != Verdict::OuterRace {
+            wrong.push((seed, r.verdict(), r.decision.margin));
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:?}");
+}

@@ -9,18 +9,27 @@
 //! 4. Several faults reaching 1: each is scored again without every line the others explain
 //!    (harmonics 1–5 and their ± 1, 2 shaft sidebands, the ball's and the outer race's cage
 //!    sidebands): its *own
-//!    margin*. A strong fault fills its envelope spectrum with modulation products, and a
-//!    comb of another fault can find enough of them (BPFO + f_r lies within 3 % of the
+//!    margin*, from the envelope methods only: the feature plot cannot take lines away,
+//!    and its indicator in one fault's region answers to any periodicity there (on a 6203,
+//!    2·BSF lies within 0.4 % of 4 f_r and BPFO within 2 % of 3 f_r, where an inner-race
+//!    fault's shaft harmonics are). A strong fault fills its envelope spectrum with
+//!    modulation products, and a comb of another fault can find enough of them (BPFO + f_r lies within 3 % of the
 //!    ball-fault frequency 2·BSF of a 6205, and so do its harmonics), but the comb that
 //!    explains the other's lines keeps its own evidence when the other's lines are taken
 //!    away, while the other does not. The verdict is the fault with the largest margin among
-//!    those whose own margin reaches 1 (or, when none does, the largest margin).
+//!    those whose own margin reaches 1. When none does, their lines explain one another
+//!    (on a 6203 every fault frequency lies near a shaft harmonic: BPFI 4.95, BPFO 3.05,
+//!    2·BSF 3.99 f_r); the verdict is then the largest margin among the faults each of whose
+//!    harmonics alone reaches the threshold ([`comb_consistency`] ≥ 1: a comb that borrowed
+//!    one strong line of another fault has its other harmonics at the noise floor), or the
+//!    largest margin when no comb is that complete.
 //! 5. A second fault is reported (`multiple`) only when it has support of its own: its own
 //!    margin without the reported faults' lines reaches 1 and at least [`DOMINANCE`] of the
 //!    first fault's margin. A fractional harmonic, a shared harmonic (3·BPFO ≈ 2·BPFI in
 //!    deep-groove bearings) or a sideband of the first fault does not count.
 
 use crate::diagnosis::{FaultKind, Verdict};
+use crate::methods::envelope::LineOffset;
 use crate::pipeline::evidence::{Method, MethodEvidence};
 
 /// A second fault needs at least this fraction of the strongest fault's margin (the same
@@ -185,7 +194,18 @@ pub fn decide(
                 support(k, &others)
             })
             .collect();
-        own.iter().position(|&v| v >= 1.0).unwrap_or(0)
+        own.iter().position(|&v| v >= 1.0).unwrap_or_else(|| {
+            // Every detected fault loses its support without the others' lines: their
+            // lines explain one another (on a 6203 every fault frequency lies near a shaft
+            // harmonic). The largest margin among the faults each of whose own harmonics
+            // alone reaches the threshold (a comb that borrows one strong line of another
+            // fault has the rest of its harmonics at the noise floor); without such a
+            // fault, the largest margin.
+            detected
+                .iter()
+                .position(|&k| comb_consistency(methods, k) >= 1.0)
+                .unwrap_or(0)
+        })
     } else {
         0
     };
@@ -218,5 +238,107 @@ pub fn decide(
         verdict,
         margin: strongest.margin,
         faults,
+    }
+}
+
+/// How completely a fault's comb shows its own periodic lines: over the envelope methods,
+/// the largest of (the weakest of its comb's harmonics h·f, or h·FTF for the cage comb, in
+/// bits) / the method's threshold. A comb whose score comes from one line of another fault
+/// (a ball comb whose third harmonic sits on 4·BPFO) has harmonics at the noise floor.
+pub fn comb_consistency(methods: &[MethodEvidence], kind: FaultKind) -> f64 {
+    methods
+        .iter()
+        .filter_map(|m| m.fault(kind))
+        .filter(|f| !f.lines.is_empty())
+        .map(|f| {
+            let weakest = f
+                .lines
+                .iter()
+                .filter(|l| matches!(l.offset, LineOffset::Harmonic | LineOffset::Cage))
+                .map(|l| l.bits())
+                .fold(f64::INFINITY, f64::min);
+            if weakest.is_finite() {
+                weakest / f.threshold
+            } else {
+                0.0
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::envelope::{LineEvidence, LineMeasurement};
+    use crate::pipeline::evidence::MethodFault;
+
+    /// A fault's evidence with harmonics of `bits` each (threshold 20 bits).
+    fn fault(kind: FaultKind, harmonic_bits: &[f64]) -> MethodFault {
+        let lines: Vec<LineEvidence> = harmonic_bits
+            .iter()
+            .enumerate()
+            .map(|(i, &bits)| LineEvidence {
+                harmonic: i as u32 + 1,
+                offset: LineOffset::Harmonic,
+                line: Some(LineMeasurement {
+                    expected_hz: 100.0 * (i + 1) as f64,
+                    found_hz: 100.0 * (i + 1) as f64,
+                    amplitude: 1.0,
+                    floor: 1.0,
+                    bits,
+                }),
+            })
+            .collect();
+        let score: f64 = harmonic_bits.iter().sum();
+        MethodFault {
+            kind,
+            score,
+            threshold: ENVELOPE_BITS,
+            margin: score / ENVELOPE_BITS,
+            fundamental_hz: 100.0,
+            lines,
+            band_hz: None,
+        }
+    }
+
+    fn evidence(faults: Vec<MethodFault>) -> Vec<MethodEvidence> {
+        vec![MethodEvidence {
+            method: Method::EnvelopeWhitened,
+            band_hz: None,
+            faults,
+        }]
+    }
+
+    #[test]
+    fn mutually_explained_faults_go_to_the_complete_comb() {
+        // One 3000-bit line borrowed by the ball comb against the outer race's three
+        // harmonics of 300-1600 bits (a 6203's outer-race fault): every fault loses its
+        // support without the other's lines.
+        let methods = evidence(vec![
+            fault(FaultKind::Ball, &[1.7, 1.3, 3000.0]),
+            fault(FaultKind::OuterRace, &[1600.0, 330.0, 940.0]),
+        ]);
+        assert!((comb_consistency(&methods, FaultKind::Ball) - 1.3 / 20.0).abs() < 1e-12);
+        assert!((comb_consistency(&methods, FaultKind::OuterRace) - 330.0 / 20.0).abs() < 1e-12);
+        let d = decide(&methods, |_, _, _| Some(0.0));
+        assert_eq!(d.verdict, Verdict::OuterRace);
+        // With no complete comb the larger margin stands, as before the rule.
+        let methods = evidence(vec![
+            fault(FaultKind::Ball, &[1.7, 1.3, 3000.0]),
+            fault(FaultKind::OuterRace, &[1600.0, 3.0, 940.0]),
+        ]);
+        assert_eq!(decide(&methods, |_, _, _| Some(0.0)).verdict, Verdict::Ball);
+        // A fault that keeps its support wins whatever the combs.
+        assert_eq!(
+            decide(&methods, |_, weak, _| Some(
+                if weak == FaultKind::OuterRace {
+                    5.0
+                } else {
+                    0.0
+                }
+            ))
+            .verdict,
+            Verdict::OuterRace
+        );
     }
 }

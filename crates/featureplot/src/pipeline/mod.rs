@@ -430,16 +430,13 @@ impl BearingDiagnosis {
                 // The weaker fault in its own best band, the stronger fault's lines at the
                 // fundamental the stronger fault shows there taken away.
                 Method::EnvelopeBands => (bands.best_of(index(weaker)?).1, bands.cost_bits),
-                Method::FeaturePlot => {
-                    // The feature plot's own isolation (fractional harmonics) decides.
-                    let r = plot.as_ref()?;
-                    let name = weaker.name();
-                    return Some(if r.diagnosis.faults.iter().any(|f| f == name) {
-                        r.diagnosis.value(name) / self.thresholds.feature_plot
-                    } else {
-                        0.0
-                    });
-                }
+                // The feature plot cannot take the stronger fault's lines away: its
+                // indicator in the weaker fault's region answers to any periodicity there,
+                // the stronger fault's shaft harmonics and sidebands included (on a 6203,
+                // 2·BSF lies within 0.4 % of 4 f_r and BPFO within 2 % of 3 f_r, and an
+                // inner-race fault fills the envelope with shaft harmonics). So it gives
+                // no support of its own: the weaker fault needs an envelope method.
+                Method::FeaturePlot => return None,
             };
             let strong_search = &searches[index(stronger)?];
             let weak_search = &searches[index(weaker)?];
