@@ -85,8 +85,8 @@ fn pipeline_scores(
 }
 
 /// The real healthy baseline (CWRU normal, both channels) when `MACHDIAG_CWRU_DIR` or
-/// `../shared/data/cwru` holds it: whole, decimated to 12 kHz, and cut into 1 s and 0.1 s
-/// pieces.
+/// `../shared/data/cwru` holds it: whole, decimated to 12 kHz, and cut into pieces of 1,
+/// 0.5, 0.2 and 0.1 s (at most 20 of each length).
 fn real_healthy() -> Vec<PipelineScores> {
     let dir = machdiag::input::cwru_dir();
     let mut out = Vec::new();
@@ -105,7 +105,7 @@ fn real_healthy() -> Vec<PipelineScores> {
         let low = decimate(&x, 4).expect("long record");
         for (sig, fs) in [(x.as_slice(), 48_000.0), (low.as_slice(), 12_000.0)] {
             out.extend(pipeline_scores(sig, fs, bearing, shaft));
-            for len_s in [1.0, 0.1] {
+            for len_s in [1.0, 0.5, 0.2, 0.1] {
                 let n = (len_s * fs) as usize;
                 for piece in sig.chunks_exact(n).take(20) {
                     out.extend(pipeline_scores(piece, fs, bearing, shaft));

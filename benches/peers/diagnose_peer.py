@@ -8,7 +8,8 @@ and pipeline/decision.rs, not from the Rust code:
   for a window L resolutions wide (Rice); the comb's lines combined by Fisher's method
   (scipy.special.gammaincc); every comb of a fault (inner race: with +-f_r sidebands and the
   harmonics alone; ball: with +-FTF sidebands and BSF, the harmonics alone, the cage comb)
-  scored and the best kept, less log2(combs); -log2 p less log2(independent fundamentals)
+  scored and the best kept, less log2(combs); no line window uses the bins within one
+  resolution of 1x and 2x the candidate's shaft frequency (the machine's own lines); -log2 p less log2(independent fundamentals)
   less log2(bands);
   threshold 20 bits; the primary fault the one keeping its support without the other
   detected faults' lines (when none does, the largest margin among the faults each of whose
@@ -49,6 +50,7 @@ FLOOR_HALF_WIDTH = 25
 LINE_TOL = 0.002
 THRESHOLD = 20.0
 DOMINANCE = 0.25
+SHAFT_LINES = (1, 2)  # shaft harmonics no comb line may use
 LN2 = np.log(2.0)
 
 
@@ -197,10 +199,18 @@ def score(step, z, res, search, excluded=()):
             ok = (fl > 0) & (fl < (len(z) - 1) * step)
             zz = np.full(len(cand), -np.inf)
             for i in np.nonzero(ok)[0]:
+                # 1x and 2x of this candidate's shaft frequency (+- one resolution) are
+                # the machine's lines, not the fault's.
+                fr = sr * cand[i]
                 if k1[i] >= k0[i]:
-                    zz[i] = zmask[k0[i]: k1[i] + 1].max()
+                    seg = zmask[k0[i]: k1[i] + 1].copy()
+                    fs_ = freqs[k0[i]: k1[i] + 1]
                 else:
-                    zz[i] = zmask[int(round(fl[i] / step))]
+                    k = int(round(fl[i] / step))
+                    seg, fs_ = zmask[k: k + 1].copy(), freqs[k: k + 1]
+                for n in SHAFT_LINES:
+                    seg[(fs_ >= n * fr - res) & (fs_ <= n * fr + res)] = -np.inf
+                zz[i] = seg.max()
             valid = ok & np.isfinite(zz)
             zpos = np.where(valid, np.maximum(zz, 0), 0.0)
             bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)

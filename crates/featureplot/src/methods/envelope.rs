@@ -25,7 +25,12 @@
 //! independent fundamentals tried (the look-elsewhere effect): for a noise envelope it
 //! exceeds s bits with probability about 2^(−s), whatever the record's length, band or
 //! sampling rate. Lines closer to a harmonic than two resolutions (sidebands a short record
-//! cannot separate) are left out of the comb rather than counted twice.
+//! cannot separate) are left out of the comb rather than counted twice, and no line's
+//! window uses the main lobes (± one resolution) of 1× and 2× the comb's shaft frequency:
+//! every rotating machine's envelope shows them (unbalance, misalignment), and in a short
+//! record they fall inside the windows of nearby fault lines (the ball's cage harmonics
+//! 2·FTF and 3·FTF lie 0.2 f_r from 1×; a 0.2 s piece of a healthy recording read its 1×
+//! line as both and scored 25 bits as a ball fault).
 
 use rustfft::num_complex::Complex64;
 
@@ -657,9 +662,11 @@ fn score_comb(
     let step = 0.5 * (LINE_TOLERANCE * lo).max(res / top);
     let count = ((hi - lo) / step).ceil() as usize + 1;
     let independent = ((hi - lo) * top / res).max(1.0);
-    let score_at = |f: f64| -> (f64, Vec<LineEvidence>) {
+    let mut excluded_at = excluded.to_vec();
+    let mut score_at = |f: f64| -> (f64, Vec<LineEvidence>) {
         let fr = search.shaft_ratio * f;
         let ftf = search.cage_ratio * f;
+        let excluded = with_shaft_lines(&mut excluded_at, excluded.len(), fr, res);
         let mut sum_ln = 0.0;
         let mut used = 0usize;
         let mut lines = Vec::with_capacity(comb.len());
@@ -699,6 +706,22 @@ fn score_comb(
         fundamental_hz: best_f,
         lines,
     })
+}
+
+/// The shaft harmonics every rotating machine shows in its envelope (1× from unbalance,
+/// 2× from misalignment) whose main lobes no comb line may use: a fault line the record
+/// cannot tell from them is no evidence of the fault.
+pub const SHAFT_LINES_EXCLUDED: u32 = 2;
+
+/// `buf[..keep]` (the caller's exclusions) followed by the main lobes (± one resolution
+/// `res`) of the shaft harmonics 1..=[`SHAFT_LINES_EXCLUDED`] of `fr`.
+fn with_shaft_lines(buf: &mut Vec<(f64, f64)>, keep: usize, fr: f64, res: f64) -> &[(f64, f64)] {
+    buf.truncate(keep);
+    for n in 1..=SHAFT_LINES_EXCLUDED {
+        let f = f64::from(n) * fr;
+        buf.push((f - res, f + res));
+    }
+    buf
 }
 
 /// Highest order of the shaft sidebands a fault explains: an inner-race fault turns with the
@@ -886,6 +909,36 @@ mod tests {
             above4 += usize::from(e.score >= 4.0);
         }
         assert!(above4 <= 8, "{above4} of 40 noise records reach 4 bits");
+    }
+
+    #[test]
+    fn shaft_lines_are_not_cage_lines() {
+        // Noise modulated at 1× and 2× shaft (unbalance, misalignment) and nothing else. In
+        // 0.2 s (5 Hz resolution) the 1× line lies within a resolution of the ball's
+        // 2·FTF and 3·FTF windows (0.80 and 1.20 f_r); read as the cage comb it scores like
+        // a ball fault (209 bits for the first seed without the exclusion). Left out, the score is
+        // noise's: below 12 bits (2^−12 under noise), as in the test above.
+        let (fs, fr) = (12_000.0, 29.95);
+        let (ball, ftf) = (4.714 * fr, 0.398 * fr);
+        let search = CombSearch {
+            kind: FaultKind::Ball,
+            fundamental_hz: (0.96 * ball, 1.04 * ball),
+            shaft_ratio: fr / ball,
+            cage_ratio: ftf / ball,
+        };
+        for seed in 0..20u64 {
+            let x: Vec<f64> = gaussian(2_400, 0x9e37_79b9_7f4a_7c15 ^ (seed + 1))
+                .iter()
+                .enumerate()
+                .map(|(i, g)| {
+                    let w = 2.0 * std::f64::consts::PI * fr * i as f64 / fs;
+                    g * (1.0 + 0.6 * w.cos() + 0.3 * (2.0 * w).cos())
+                })
+                .collect();
+            let s = squared_envelope(&x, fs, (0.0, 6_000.0), 800.0).unwrap();
+            let e = score_fault(&s, &search, &[]);
+            assert!(e.score < 12.0, "seed {seed}: {} {:?}", e.score, e.lines);
+        }
     }
 
     /// Impacts at `f` Hz ringing at 3 kHz, amplitude-modulated by 1 + m·cos(2π f_r t), in
