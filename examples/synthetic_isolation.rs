@@ -164,8 +164,7 @@ fn main() {
 
     let mut groups: Vec<String> = Vec::new();
     let mut counts: Vec<[usize; 3]> = Vec::new(); // right, healthy, misnamed
-    let mut misnamed = Vec::new();
-    let mut json_misnamed = Vec::new();
+    let mut misnamed: Vec<(&Case, Verdict, f64)> = Vec::new();
     for (c, r) in &results {
         let (verdict, margin) = match r {
             Ok(v) => *v,
@@ -189,19 +188,7 @@ fn main() {
         };
         counts[i][slot] += 1;
         if slot == 2 {
-            misnamed.push(vec![
-                g.clone(),
-                format!("{} kHz", c.fs / 1000.0),
-                format!("{} Hz", c.shaft_hz),
-                format!("{} % fs", c.resonance * 100.0),
-                format!("{}", c.amplitude),
-                if c.busy { "harmonics, shocks" } else { "quiet" }.into(),
-                c.seed.to_string(),
-                format!("{} ({margin:.1})", verdict.name()),
-            ]);
-            json_misnamed.push(json!({"group": g, "fs_hz": c.fs, "shaft_hz": c.shaft_hz,
-                "resonance_fraction": c.resonance, "amplitude": c.amplitude, "busy": c.busy,
-                "seed": c.seed, "verdict": verdict.name(), "margin": margin}));
+            misnamed.push((c, verdict, margin));
         }
     }
     println!(
@@ -246,7 +233,21 @@ fn main() {
                 "seed",
                 "verdict (margin)",
             ],
-            &misnamed,
+            &misnamed
+                .iter()
+                .map(|(c, verdict, margin)| {
+                    vec![
+                        c.group(),
+                        format!("{} kHz", c.fs / 1000.0),
+                        format!("{} Hz", c.shaft_hz),
+                        format!("{} % fs", c.resonance * 100.0),
+                        format!("{}", c.amplitude),
+                        if c.busy { "harmonics, shocks" } else { "quiet" }.into(),
+                        c.seed.to_string(),
+                        format!("{} ({margin:.1})", verdict.name()),
+                    ]
+                })
+                .collect::<Vec<_>>(),
         );
     }
     let fraction = |slot: usize| -> Vec<f64> {
@@ -281,7 +282,10 @@ fn main() {
         &json!({"duration_s": duration, "speed_error": SPEED_ERROR, "records": results.len(),
             "groups": groups.iter().zip(&counts).map(|(g, c)| json!({"group": g,
                 "right": c[0], "missed": c[1], "misnamed": c[2]})).collect::<Vec<_>>(),
-            "misnamed": json_misnamed}),
+            "misnamed": misnamed.iter().map(|(c, verdict, margin)| json!({"group": c.group(),
+                "fs_hz": c.fs, "shaft_hz": c.shaft_hz, "resonance_fraction": c.resonance,
+                "amplitude": c.amplitude, "busy": c.busy, "seed": c.seed,
+                "verdict": verdict.name(), "margin": margin})).collect::<Vec<_>>()}),
     );
     println!("wrote {} and {}", svg.display(), path.display());
     if total[2] > 0 {
