@@ -23,7 +23,8 @@
 //!   a healthy recording ten record lengths long, then a second healthy record of the same
 //!   machine diagnosed.
 //!
-//! `cargo run --release --example threshold_calibration [-- --out DIR --quick]`
+//! `cargo run --release --example threshold_calibration [-- --out DIR --quick --machines N]`
+//! (`--machines`: the calibration check on N synthetic machines instead of 300)
 
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::analysis::{ENVELOPE_THRESHOLD, WELCH_THRESHOLD};
@@ -387,7 +388,7 @@ fn main() {
         &prow,
     );
     // The healthy-recording calibration: about α of new healthy records flagged.
-    let machines = records / 2;
+    let machines = opts.machines.unwrap_or(records / 2);
     let flags: Vec<Option<String>> = (0..machines as u64)
         .into_par_iter()
         .filter_map(calibration_flags)

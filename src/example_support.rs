@@ -29,6 +29,10 @@ pub struct ExampleOptions {
     /// rig; default none).
     #[arg(long)]
     pub structure: Option<String>,
+    /// `threshold_calibration`: the number of synthetic machines of its healthy-recording
+    /// calibration check (default half its healthy records: 300, 30 with `--quick`).
+    #[arg(long)]
+    pub machines: Option<usize>,
 }
 
 impl ExampleOptions {
