@@ -9,8 +9,8 @@ and pipeline/decision.rs, not from the Rust code:
   (scipy.special.gammaincc); every comb of a fault (inner race: with +-f_r sidebands and the
   harmonics alone; ball: with +-FTF sidebands and BSF, the harmonics alone, the cage comb)
   scored and the best kept, less log2(combs); no line window uses the bins within one
-  resolution of 1x and 2x the candidate's shaft frequency (the machine's own lines); -log2 p less log2(independent fundamentals)
-  less log2(bands);
+  resolution of 1x and 2x the candidate's shaft frequency (the machine's own lines);
+  -log2 p less log2(independent fundamentals) less log2(bands);
   threshold 20 bits; the primary fault the one keeping its support without the other
   detected faults' lines (when none does, the largest margin among the faults each of whose
   comb harmonics alone reaches the threshold, else the largest margin); a second fault
