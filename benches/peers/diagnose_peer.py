@@ -50,6 +50,7 @@ FLOOR_HALF_WIDTH = 25
 LINE_TOL = 0.002
 THRESHOLD = 20.0
 DOMINANCE = 0.25
+END_TAPER = 0.01
 SHAFT_LINES = (1, 2)  # shaft harmonics no comb line may use
 LN2 = np.log(2.0)
 
@@ -62,6 +63,14 @@ def geometry(balls, d, pitch, contact_deg=0.0):
 
 SKF6205 = geometry(9, 0.3126, 1.537)
 SKF6203 = geometry(8, 0.2656, 1.122)
+
+
+def end_taper(t, n):
+    """Weight of the sample at position t of an n-sample record: half-Hann ramps over the
+    first and last 1 % (at least 4 samples) of the record, 1 between."""
+    m = min(max(round(END_TAPER * n), 4), n // 2)
+    k = np.maximum(np.minimum(t, n - 1 - t), 0)
+    return np.where(k < m, 0.5 * (1 - np.cos(np.pi * (k + 0.5) / m)), 1.0)
 
 
 def tree_bands(fs, min_width):
@@ -103,7 +112,9 @@ def ses(W, n, fs, lo, hi, max_hz):
     base[: len(idx)] = W[idx] * g[idx] / n
     a = np.fft.ifft(base) * m
     e = a.real * a.real + a.imag * a.imag
-    e -= e.mean()
+    # less its expected value: the mean level times the end taper's square
+    shape = end_taper(np.arange(m) * n / m, n) ** 2
+    e -= shape * (e.sum() / shape.sum())
     pad = 1
     while pad < 8 and res / pad > 0.25:
         pad *= 2
@@ -117,7 +128,7 @@ def ses(W, n, fs, lo, hi, max_hz):
     E = E[:keep]
     r = E / np.maximum(floor, 1e-300)
     z = LN2 * r * r
-    return step, z[:keep], res
+    return step, z[:keep], res, E
 
 
 def running_median(v, w, count, first):
@@ -172,13 +183,14 @@ def fisher_bits(n, x):
     return np.where(np.isfinite(bits) & (q > 1e-280), bits, tail)
 
 
-def score(step, z, res, search, excluded=()):
+def score(step, z, res, E, search, excluded=()):
     kind, (lo, hi), sr, cr = search
     best = None
     cs = combs(kind)
     for comb in cs:
         comb = [l for l in comb if not (l[1] in ("-fr", "+fr") and sr * lo < 2 * res)
-                and not (l[1] in ("-c", "+c", "cage") and cr * lo < 2 * res)]
+                and not (l[1] in ("-c", "+c") and cr * lo < 2 * res)
+                and not (l[1] == "cage" and cr * lo < 4 * res)]
         top = max(line_rate(h, o, sr, cr) for h, o in comb)
         df = 0.5 * max(LINE_TOL * lo, res / top)
         cand = np.minimum(lo + np.arange(int(np.ceil((hi - lo) / df)) + 1) * df, hi)
@@ -187,8 +199,12 @@ def score(step, z, res, search, excluded=()):
         per_line = []
         zmask = z.copy()
         freqs = np.arange(len(z)) * step
-        for a, b in excluded:
+        for a, b in list(excluded) + [(0.0, 2 * res)]:
             zmask[(freqs >= a) & (freqs <= b)] = -np.inf
+        # a line is a local maximum of the spectrum (its amplitudes E)
+        ismax = np.zeros(len(z), bool)
+        ismax[1:-1] = (E[1:-1] >= E[:-2]) & (E[1:-1] >= E[2:])
+        ismax[-1] = E[-1] >= E[-2]
         for h, o in comb:
             fl = line_freq(h, o, cand, sr, cr)
             hw = np.maximum(LINE_TOL * fl, res)
@@ -205,12 +221,18 @@ def score(step, z, res, search, excluded=()):
                 if k1[i] >= k0[i]:
                     seg = zmask[k0[i]: k1[i] + 1].copy()
                     fs_ = freqs[k0[i]: k1[i] + 1]
+                    mx = ismax[k0[i]: k1[i] + 1]
                 else:
                     k = int(round(fl[i] / step))
                     seg, fs_ = zmask[k: k + 1].copy(), freqs[k: k + 1]
+                    mx = np.ones(1, bool)
                 for n in SHAFT_LINES:
                     seg[(fs_ >= n * fr - res) & (fs_ <= n * fr + res)] = -np.inf
-                zz[i] = seg.max()
+                peaks = np.where(mx, seg, -np.inf)
+                if np.isfinite(peaks.max()):
+                    zz[i] = peaks.max()
+                elif np.isfinite(seg.max()):
+                    zz[i] = 0.0  # no maximum in the window: a line without evidence
             valid = ok & np.isfinite(zz)
             zpos = np.where(valid, np.maximum(zz, 0), 0.0)
             bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)
@@ -260,7 +282,7 @@ def explained(search, f, res):
 def diagnose(x, fs, shaft_hz, g):
     x = np.asarray(x, float)
     n = len(x)
-    X = np.fft.rfft(x)
+    X = np.fft.rfft((x - x.mean()) * end_taper(np.arange(n), n))
     mag = np.abs(X)
     W = np.where(mag > 1e-12 * mag.max(), X / np.maximum(mag, 1e-300), 0)
     lo_s, hi_s = shaft_hz * (1 - SPEED_UNCERTAINTY), shaft_hz * (1 + SPEED_UNCERTAINTY)

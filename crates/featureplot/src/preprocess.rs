@@ -347,6 +347,40 @@ pub(crate) fn unit_magnitude(spec: &mut [Complex64], scale: f64) {
     }
 }
 
+/// Fraction of a record tapered at each end before whitening ([`taper_ends`]).
+pub const END_TAPER: f64 = 0.01;
+
+/// `signal` with its mean removed and its first and last [`END_TAPER`] of the samples
+/// (at least 4) brought smoothly to zero by half-Hann ramps (a Tukey window).
+///
+/// The FFT treats a record as periodic, so a record whose ends do not meet holds a step at
+/// its wrap; its spectrum falls only as 1/f, and whitening, which gives every frequency the
+/// same weight, turns it into the largest impulse of the whitened record (on the CWRU
+/// recordings 1.2–4 × the largest fault impact, 2–9 % of the whitened energy in the first
+/// and last 50 samples). In a squared envelope that impulse is broadband and raises the
+/// floor under every line. The tapered record meets itself with value and slope.
+pub fn taper_ends(signal: &[f64]) -> Vec<f64> {
+    let n = signal.len();
+    let mean = signal.iter().sum::<f64>() / n.max(1) as f64;
+    signal
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| (v - mean) * end_taper(i as f64, n))
+        .collect()
+}
+
+/// The weight [`taper_ends`] gives the sample at position `t` (in samples, fractional
+/// allowed) of a record of `n` samples.
+pub fn end_taper(t: f64, n: usize) -> f64 {
+    let m = ((END_TAPER * n as f64).round()).max(4.0).min((n / 2) as f64);
+    let k = t.min(n as f64 - 1.0 - t).max(0.0);
+    if k < m {
+        0.5 * (1.0 - (std::f64::consts::PI * (k + 0.5) / m).cos())
+    } else {
+        1.0
+    }
+}
+
 /// Cepstral pre-whitening: the inverse FFT of X(f)/|X(f)| (bins below 1e-12 of the
 /// largest magnitude are left at zero), real part. The result has unit spectral magnitude
 /// at every bin; its scale is that of a unit-variance white signal times 1/sqrt(N).
@@ -356,7 +390,8 @@ pub fn whiten(signal: &[f64]) -> Vec<f64> {
         return signal.to_vec();
     }
     let fft = FftPair::new(n);
-    let mut spec = spectrum(signal, &fft);
+    let tapered = taper_ends(signal);
+    let mut spec = spectrum(&tapered, &fft);
     unit_magnitude(&mut spec, 1.0 / n as f64);
     fft.inverse.process(&mut spec);
     spec.iter().map(|c| c.re).collect()

@@ -92,17 +92,34 @@ impl EnvelopeSpectrum {
             }
             return self.line_at(k, expected_hz, half_width_hz, excluded);
         }
+        // The largest local maximum of the spectrum in the window: a window whose largest
+        // value lies on the skirt of a line outside it (the spectrum still rising beyond
+        // the window's edge or into an excluded interval) holds no line of its own. Rice's
+        // formula counts exactly these maxima (the level's upcrossings).
+        let v = &self.values;
+        let peak = |k: usize| v[k] >= v[k - 1] && (k + 1 >= v.len() || v[k] >= v[k + 1]);
         let mut best: Option<usize> = None;
+        let mut edge: Option<usize> = None;
         for k in lo..=hi {
             let f = self.frequency_hz(k);
             if excluded.iter().any(|&(a, b)| f >= a && f <= b) {
                 continue;
             }
-            if best.is_none_or(|b| self.values[k] > self.values[b]) {
+            if edge.is_none_or(|b| v[k] > v[b]) {
+                edge = Some(k);
+            }
+            if peak(k) && best.is_none_or(|b| v[k] > v[b]) {
                 best = Some(k);
             }
         }
-        best.and_then(|k| self.line_at(k, expected_hz, half_width_hz, &[]))
+        match (best, edge) {
+            (Some(k), _) => self.line_at(k, expected_hz, half_width_hz, &[]),
+            // No maximum in the window: no evidence, measured where the window is highest.
+            (None, Some(k)) => self
+                .line_at(k, expected_hz, half_width_hz, &[])
+                .map(|m| LineMeasurement { bits: 0.0, ..m }),
+            (None, None) => None,
+        }
     }
 
     fn line_at(
@@ -218,6 +235,8 @@ pub struct SignalSpectrum {
     bins: Vec<Complex64>,
     n: usize,
     fs: f64,
+    /// Whether the record was tapered at its ends ([`crate::preprocess::taper_ends`]).
+    tapered: bool,
 }
 
 impl SignalSpectrum {
@@ -232,7 +251,12 @@ impl SignalSpectrum {
         let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         planner.plan_fft_forward(n).process(&mut buf);
         buf.truncate(n / 2 + 1);
-        Self { bins: buf, n, fs }
+        Self {
+            bins: buf,
+            n,
+            fs,
+            tapered: false,
+        }
     }
 
     /// The spectrum of the cepstrum-prewhitened signal X(f)/|X(f)| (bins below 1e-12 of the
@@ -244,13 +268,24 @@ impl SignalSpectrum {
         fs: f64,
     ) -> (Self, Vec<f64>) {
         let n = signal.len();
-        let mut buf: Vec<Complex64> = signal.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+        let mut buf: Vec<Complex64> = crate::preprocess::taper_ends(signal)
+            .into_iter()
+            .map(|v| Complex64::new(v, 0.0))
+            .collect();
         planner.plan_fft_forward(n).process(&mut buf);
         crate::preprocess::unit_magnitude(&mut buf, 1.0);
         let bins = buf[..n / 2 + 1].to_vec();
         planner.plan_fft_inverse(n).process(&mut buf);
         let white = buf.iter().map(|c| c.re / n as f64).collect();
-        (Self { bins, n, fs }, white)
+        (
+            Self {
+                bins,
+                n,
+                fs,
+                tapered: true,
+            },
+            white,
+        )
     }
 
     /// The record's length N.
@@ -326,10 +361,23 @@ impl SignalSpectrum {
             pad *= 2;
         }
         let len = m * pad;
-        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / m as f64;
+        // |a|² less its expected value: the mean, or for a record tapered at its ends the
+        // mean level times the taper's square (so that the taper leaves no notch in the
+        // squared envelope, whose spectrum would fill the low frequencies).
+        let shape: Vec<f64> = (0..m)
+            .map(|j| {
+                if self.tapered {
+                    let w = crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
+                    w * w
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / shape.iter().sum::<f64>();
         let mut env = vec![Complex64::new(0.0, 0.0); len];
-        for (e, c) in env.iter_mut().zip(&base) {
-            *e = Complex64::new(c.norm_sqr() - mean, 0.0);
+        for ((e, c), w2) in env.iter_mut().zip(&base).zip(&shape) {
+            *e = Complex64::new(c.norm_sqr() - w2 * mean, 0.0);
         }
         planner.plan_fft_forward(len).process(&mut env);
         let step = rate / len as f64;
@@ -645,7 +693,8 @@ fn score_comb(
     let ftf = search.cage_ratio * lo;
     let resolvable = |l: &CombLine| match l.offset {
         LineOffset::MinusShaft | LineOffset::PlusShaft => search.shaft_ratio * lo >= min_offset,
-        LineOffset::MinusCage | LineOffset::PlusCage | LineOffset::Cage => ftf >= min_offset,
+        LineOffset::MinusCage | LineOffset::PlusCage => ftf >= min_offset,
+        LineOffset::Cage => ftf >= 2.0 * min_offset,
         LineOffset::Harmonic | LineOffset::Half => true,
     };
     let comb: Vec<CombLine> = comb.iter().copied().filter(resolvable).collect();
@@ -717,6 +766,7 @@ pub const SHAFT_LINES_EXCLUDED: u32 = 2;
 /// `res`) of the shaft harmonics 1..=[`SHAFT_LINES_EXCLUDED`] of `fr`.
 fn with_shaft_lines(buf: &mut Vec<(f64, f64)>, keep: usize, fr: f64, res: f64) -> &[(f64, f64)] {
     buf.truncate(keep);
+    buf.push((0.0, 2.0 * res));
     for n in 1..=SHAFT_LINES_EXCLUDED {
         let f = f64::from(n) * fr;
         buf.push((f - res, f + res));
