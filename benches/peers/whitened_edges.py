@@ -2,11 +2,15 @@
 record's wrap impulse").
 
 For every record of the CWRU subset: the cepstrum-prewhitened signal (X/|X|, bins below
-1e-12 of the largest left at zero, as featureplot::preprocess::whiten), the share of its
-energy in the first and last 50 samples, and the largest |value| there against the largest
-elsewhere. Written with NumPy from that description, not from the Rust code.
+1e-12 of the largest left at zero), the share of its energy in the first and last 50
+samples, and the largest |value| there against the largest elsewhere. Without `--taper` the
+record is whitened as it is (as featureplot::preprocess::whiten did before 2026-12-20);
+with `--taper` its mean is removed and its first and last round(1 % of N) samples (at least
+4) weighted by half-Hann ramps 0.5 (1 - cos(pi (k + 0.5) / m)), k the distance from the
+end, as featureplot::preprocess::taper_ends documents. Written with NumPy from that
+description, not from the Rust code.
 
-Run: python3 benches/peers/whitened_edges.py ../shared/data/cwru
+Run: python3 benches/peers/whitened_edges.py ../shared/data/cwru [--taper]
 """
 import csv
 import os
@@ -24,14 +28,22 @@ def whiten(x):
     return np.fft.irfft(W, len(x))
 
 
-def main(folder):
+def taper_ends(x):
+    n = len(x)
+    m = min(max(round(0.01 * n), 4), n // 2)
+    k = np.minimum(np.arange(n), n - 1 - np.arange(n)).astype(float)
+    w = np.where(k < m, 0.5 * (1 - np.cos(np.pi * (k + 0.5) / m)), 1.0)
+    return (x - x.mean()) * w
+
+
+def main(folder, taper):
     with open(os.path.join(folder, "manifest.csv")) as f:
         names = [row["name"] for row in csv.DictReader(f)]
     shares, ratios = [], []
     print(f"{'record':34} {'edge energy share':>18} {'edge max / max elsewhere':>25}")
     for name in names:
         x = np.fromfile(os.path.join(folder, name + ".f32"), dtype="<f4").astype(float)
-        w = whiten(x)
+        w = whiten(taper_ends(x) if taper else x)
         e = w * w
         share = (e[:EDGE].sum() + e[-EDGE:].sum()) / e.sum()
         a = np.abs(w)
@@ -47,4 +59,5 @@ def main(folder):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "../shared/data/cwru")
+    args = [a for a in sys.argv[1:] if a != "--taper"]
+    main(args[0] if args else "../shared/data/cwru", "--taper" in sys.argv[1:])

@@ -382,7 +382,9 @@ pub fn end_taper(t: f64, n: usize) -> f64 {
 }
 
 /// Cepstral pre-whitening: the inverse FFT of X(f)/|X(f)| (bins below 1e-12 of the
-/// largest magnitude are left at zero), real part. The result has unit spectral magnitude
+/// largest magnitude are left at zero), real part, X the spectrum of the record with its
+/// ends tapered ([`taper_ends`]: otherwise the step at the record's wrap becomes its
+/// largest whitened impulse). The result has unit spectral magnitude
 /// at every bin; its scale is that of a unit-variance white signal times 1/sqrt(N).
 pub fn whiten(signal: &[f64]) -> Vec<f64> {
     let n = signal.len();

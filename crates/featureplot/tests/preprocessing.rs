@@ -115,6 +115,56 @@ fn whitening_flattens_the_magnitude_spectrum_and_keeps_impulses() {
     assert!((energy - 1.0).abs() < 1e-9, "{energy}");
 }
 
+/// Uniform pseudo-random numbers in [0, 1) (a 64-bit LCG, Knuth's MMIX constants).
+fn lcg(seed: u64, n: usize) -> Vec<f64> {
+    let mut state = seed;
+    (0..n)
+        .map(|_| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 * 2f64.powi(-53)
+        })
+        .collect()
+}
+
+#[test]
+fn whitening_leaves_no_impulse_at_the_records_wrap() {
+    // Twenty unit sines at 0.01–0.1 cycles/sample, not periodic in the record, over a white
+    // floor 40 dB down (σ = 0.01). The FFT sees a step at the record's wrap; its leakage
+    // falls only as 1/f and lies far above the floor beyond the lines, so whitening (every
+    // bin at unit magnitude) makes the step the whitened record's largest impulse. Without
+    // the end taper, by a NumPy check of this construction (seeds 1–5 and 7), the first and
+    // last 50 samples hold 70–85 % of the whitened energy and their largest value is
+    // 11–18 × the largest elsewhere. The half-Hann ramps make the leakage fall as 1/f³
+    // beyond about N/m bins (m the ramp's length), near the floor: with them (the same
+    // check) 4.8–7.5 % and 0.60–1.60 ×.
+    let n = 8192;
+    for seed in [1, 2, 3, 4, 5, 7] {
+        let u = lcg(seed, 40 + n);
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64;
+                let lines: f64 = (0..20)
+                    .map(|j| {
+                        let f = 0.01 + 0.09 * u[j];
+                        (2.0 * std::f64::consts::PI * (f * t + u[20 + j])).sin()
+                    })
+                    .sum();
+                lines + 0.01 * 12f64.sqrt() * (u[40 + i] - 0.5)
+            })
+            .collect();
+        let w = whiten(&x);
+        let edge = 50;
+        let abs_max = |s: &[f64]| s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let ends = abs_max(&w[..edge]).max(abs_max(&w[n - edge..]));
+        let interior = abs_max(&w[edge..n - edge]);
+        assert!(ends < 2.0 * interior, "seed {seed}: ends {ends}, interior {interior}");
+        let end_energy: f64 = w[..edge].iter().chain(&w[n - edge..]).map(|v| v * v).sum();
+        assert!(end_energy < 0.15, "seed {seed}: {end_energy}");
+    }
+}
+
 #[test]
 fn band_pass_keeps_the_band() {
     let fs = 1000.0;
