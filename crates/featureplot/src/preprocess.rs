@@ -372,7 +372,9 @@ pub fn taper_ends(signal: &[f64]) -> Vec<f64> {
 /// The weight [`taper_ends`] gives the sample at position `t` (in samples, fractional
 /// allowed) of a record of `n` samples.
 pub fn end_taper(t: f64, n: usize) -> f64 {
-    let m = ((END_TAPER * n as f64).round()).max(4.0).min((n / 2) as f64);
+    let m = ((END_TAPER * n as f64).round())
+        .max(4.0)
+        .min((n / 2) as f64);
     let k = t.min(n as f64 - 1.0 - t).max(0.0);
     if k < m {
         0.5 * (1.0 - (std::f64::consts::PI * (k + 0.5) / m).cos())

@@ -159,7 +159,10 @@ fn whitening_leaves_no_impulse_at_the_records_wrap() {
         let abs_max = |s: &[f64]| s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let ends = abs_max(&w[..edge]).max(abs_max(&w[n - edge..]));
         let interior = abs_max(&w[edge..n - edge]);
-        assert!(ends < 2.0 * interior, "seed {seed}: ends {ends}, interior {interior}");
+        assert!(
+            ends < 2.0 * interior,
+            "seed {seed}: ends {ends}, interior {interior}"
+        );
         let end_energy: f64 = w[..edge].iter().chain(&w[n - edge..]).map(|v| v * v).sum();
         assert!(end_energy < 0.15, "seed {seed}: {end_energy}");
     }
