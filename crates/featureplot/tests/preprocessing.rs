@@ -1,6 +1,8 @@
 //! Preprocessing against closed forms: the decimation filter's response, decimated tones,
 //! derivatives, whitening and the band-pass.
 
+mod common;
+use common::lcg;
 use featureplot::preprocess::{band_pass, decimate, decimation_filter, whiten};
 use featureplot::Preprocessing;
 
@@ -113,19 +115,6 @@ fn whitening_flattens_the_magnitude_spectrum_and_keeps_impulses() {
     // Unit magnitude in every bin: total energy is 1 (Parseval with the 1/N normalisation).
     let energy: f64 = w.iter().map(|v| v * v).sum();
     assert!((energy - 1.0).abs() < 1e-9, "{energy}");
-}
-
-/// Uniform pseudo-random numbers in [0, 1) (a 64-bit LCG, Knuth's MMIX constants).
-fn lcg(seed: u64, n: usize) -> Vec<f64> {
-    let mut state = seed;
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 * 2f64.powi(-53)
-        })
-        .collect()
 }
 
 #[test]

@@ -6,6 +6,8 @@
 
 #![allow(clippy::excessive_precision)] // reference values pasted verbatim
 
+mod common;
+use common::lcg;
 use featureplot::spectral::welch_psd;
 use featureplot::{feature_plot, features, Feature, FeatureSet, SegmentRange};
 
@@ -41,18 +43,6 @@ const NUMPY_PLOT_SF: [f64; 6] = [1.00030258925113014e+00, 1.00106106616046553e+0
 /// 33, 64.
 #[rustfmt::skip]
 const SCIPY_WELCH: [f64; 5] = [1.20764415631009737e-04, 1.43502959635910684e-03, 1.32519772491221854e-03, 2.34466733864926525e-03, 6.96849364805564374e-04];
-
-fn lcg(seed: u64, n: usize) -> Vec<f64> {
-    let mut state = seed;
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 * 2f64.powi(-53)
-        })
-        .collect()
-}
 
 fn signal(name: &str) -> Vec<f64> {
     let u = lcg(1, 997);
