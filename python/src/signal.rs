@@ -90,7 +90,8 @@ pub fn feature_plot<'py>(
 }
 
 /// The dissertation's preprocessing, in this order: decimation by an integer `decimate`
-/// (Kaiser-windowed FIR anti-alias filter), cepstral prewhitening (`whiten`), FFT band-pass
+/// (Kaiser-windowed FIR anti-alias filter), cepstral prewhitening (`whiten`; the record's
+/// first and last 1 % tapered first, so that its wrap leaves no impulse), FFT band-pass
 /// `band_hz=(lo, hi)`, `derivative` backward differences × f_s (0, 1 or 2), mean removal,
 /// rectification |x|. Returns `(y, fs_out)`; the defaults give |x − mean(x)|.
 #[pyfunction]

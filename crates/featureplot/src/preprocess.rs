@@ -75,7 +75,8 @@ impl Preprocessing {
         Ok(self)
     }
 
-    /// Switches cepstral pre-whitening on or off.
+    /// Switches cepstral pre-whitening ([`whiten`]: the record's ends tapered, then X/|X|) on
+    /// or off.
     pub fn with_whitening(mut self, whiten: bool) -> Self {
         self.whiten = whiten;
         self
