@@ -113,7 +113,8 @@ def ses(W, n, fs, lo, hi, max_hz):
     a = np.fft.ifft(base) * m
     e = a.real * a.real + a.imag * a.imag
     # less its expected value: the mean level times the end taper's square
-    shape = end_taper(np.arange(m) * n / m, n) ** 2
+    w = end_taper(np.arange(m) * n / m, n)
+    shape = w * w
     e -= shape * (e.sum() / shape.sum())
     pad = 1
     while pad < 8 and res / pad > 0.25:

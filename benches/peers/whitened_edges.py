@@ -18,6 +18,8 @@ import sys
 
 import numpy as np
 
+from diagnose_peer import end_taper  # the same half-Hann ramps as the peer's
+
 EDGE = 50
 
 
@@ -29,11 +31,7 @@ def whiten(x):
 
 
 def taper_ends(x):
-    n = len(x)
-    m = min(max(round(0.01 * n), 4), n // 2)
-    k = np.minimum(np.arange(n), n - 1 - np.arange(n)).astype(float)
-    w = np.where(k < m, 0.5 * (1 - np.cos(np.pi * (k + 0.5) / m)), 1.0)
-    return (x - x.mean()) * w
+    return (x - x.mean()) * end_taper(np.arange(len(x)), len(x))
 
 
 def main(folder, taper):

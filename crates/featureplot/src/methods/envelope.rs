@@ -364,20 +364,18 @@ impl SignalSpectrum {
         // |a|² less its expected value: the mean, or for a record tapered at its ends the
         // mean level times the taper's square (so that the taper leaves no notch in the
         // squared envelope, whose spectrum would fill the low frequencies).
-        let shape: Vec<f64> = (0..m)
-            .map(|j| {
-                if self.tapered {
-                    let w = crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
-                    w * w
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / shape.iter().sum::<f64>();
+        let shape = |j: usize| {
+            if self.tapered {
+                let w = crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
+                w * w
+            } else {
+                1.0
+            }
+        };
+        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / (0..m).map(shape).sum::<f64>();
         let mut env = vec![Complex64::new(0.0, 0.0); len];
-        for ((e, c), w2) in env.iter_mut().zip(&base).zip(&shape) {
-            *e = Complex64::new(c.norm_sqr() - w2 * mean, 0.0);
+        for (j, (e, c)) in env.iter_mut().zip(&base).enumerate() {
+            *e = Complex64::new(c.norm_sqr() - shape(j) * mean, 0.0);
         }
         planner.plan_fft_forward(len).process(&mut env);
         let step = rate / len as f64;
