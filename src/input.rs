@@ -166,19 +166,33 @@ impl Format {
 pub struct Selection {
     /// CSV column (0-based index or header name); default: the last column.
     pub column: Option<String>,
-    /// .mat variable; default: the only numeric variable, or the first ending in `_DE_time`.
+    /// .mat variable; default: the only numeric variable, or the only one ending in
+    /// `_DE_time`, or of several such the only one whose record stores its speed
+    /// (`X099_DE_time` beside `X099RPM`).
     pub variable: Option<String>,
     /// WAV channel (0-based).
     pub channel: usize,
 }
 
-/// A recording: samples and, when the file says so (WAV), the sampling rate.
+/// A recording: samples and, when the file says so, the sampling rate (WAV) and the shaft
+/// speed (a CWRU-style .mat file's `X105RPM` beside `X105_DE_time`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
     /// Samples.
     pub samples: Vec<f64>,
     /// Sampling rate stored in the file (Hz), if any.
     pub sampling_hz: Option<f64>,
+    /// Shaft speed stored in the file for these samples, if any.
+    pub stored_speed: Option<StoredSpeed>,
+}
+
+/// A shaft speed a file stores beside its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredSpeed {
+    /// The variable that holds it (`X105RPM`).
+    pub variable: String,
+    /// The speed (rpm).
+    pub rpm: f64,
 }
 
 fn unreadable(path: &Path, e: impl std::fmt::Display) -> InputError {
@@ -246,6 +260,7 @@ fn raw(bytes: &[u8], path: &Path, sample_bytes: usize) -> Result<Recording, Inpu
     Ok(Recording {
         samples,
         sampling_hz: None,
+        stored_speed: None,
     })
 }
 
@@ -420,6 +435,7 @@ fn csv_column(text: &str, path: &Path, column: Option<&str>) -> Result<Recording
     Ok(Recording {
         samples,
         sampling_hz: None,
+        stored_speed: None,
     })
 }
 
@@ -452,6 +468,7 @@ fn wav(bytes: &[u8], path: &Path, channel: usize) -> Result<Recording, InputErro
     Ok(Recording {
         samples: all.into_iter().skip(channel).step_by(channels).collect(),
         sampling_hz: Some(spec.sample_rate as f64),
+        stored_speed: None,
     })
 }
 
@@ -498,9 +515,16 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
                 .iter()
                 .filter(|a| a.name().ends_with("_DE_time"))
                 .collect();
-            match (mat.arrays().len(), de.first()) {
-                (1, _) => &mat.arrays()[0],
-                (_, Some(a)) => a,
+            // Several drive-end records (some CWRU files carry a neighbour's too): the one
+            // whose record also has its speed stored (X099_DE_time beside X099RPM).
+            let with_speed: Vec<_> = de
+                .iter()
+                .copied()
+                .filter(|a| stored_speed(&mat, a.name()).is_some())
+                .collect();
+            match (mat.arrays().len(), de.as_slice(), with_speed.as_slice()) {
+                (1, _, _) => &mat.arrays()[0],
+                (_, [a], _) | (_, _, [a]) => a,
                 _ => {
                     return Err(InputError::AmbiguousVariable {
                         path: path.to_path_buf(),
@@ -546,7 +570,27 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
     Ok(Recording {
         samples,
         sampling_hz: None,
+        stored_speed: stored_speed(&mat, array.name()),
     })
+}
+
+/// The shaft speed stored for the record of variable `name`, the CWRU files' convention: the
+/// record's prefix (`X105` of `X105_DE_time`) followed by `RPM`, a positive finite scalar.
+fn stored_speed(mat: &matfile::MatFile, name: &str) -> Option<StoredSpeed> {
+    let (prefix, _) = name.split_once('_')?;
+    let variable = format!("{prefix}RPM");
+    let array = mat.find_by_name(&variable)?;
+    use matfile::NumericData as N;
+    let rpm = match array.data() {
+        N::Double { real, .. } if real.len() == 1 => real[0],
+        N::Single { real, .. } if real.len() == 1 => f64::from(real[0]),
+        N::Int16 { real, .. } if real.len() == 1 => f64::from(real[0]),
+        N::UInt16 { real, .. } if real.len() == 1 => f64::from(real[0]),
+        N::Int32 { real, .. } if real.len() == 1 => f64::from(real[0]),
+        N::UInt32 { real, .. } if real.len() == 1 => f64::from(real[0]),
+        _ => return None,
+    };
+    (rpm.is_finite() && rpm > 0.0).then_some(StoredSpeed { variable, rpm })
 }
 
 /// One row of the CWRU subset's `manifest.csv`.

@@ -193,6 +193,78 @@ fn mat_files_that_are_not_a_recording() {
     }
 }
 
+/// `diagnose --json` on fixture `file` at 3 kHz with the speed options `extra`.
+fn diagnose_fixture(file: &str, extra: &[&str]) -> serde_json::Value {
+    let path = fixture(file);
+    let mut args = vec![
+        "diagnose",
+        path.as_str(),
+        "--fs",
+        "3000",
+        "--bearing",
+        "skf-6205",
+    ];
+    args.extend(extra);
+    args.push("--json");
+    let (code, out, err) = machdiag(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    json(&out)
+}
+
+#[test]
+fn the_speed_a_mat_file_stores_is_used_when_none_is_given() {
+    // tests/fixtures/make_fixtures.py stores X105RPM = 1797 beside X105_DE_time.
+    let v = diagnose_fixture("two_vars.mat", &[]);
+    assert_eq!(v["source"], fixture("two_vars.mat").as_str());
+    assert_eq!(v["speed"]["stored_in_file"]["variable"], "X105RPM");
+    assert_eq!(v["speed"]["stored_in_file"]["rpm"], 1797.0);
+    assert_eq!(v["speed"]["given"]["nominal"]["hz"], 1797.0 / 60.0);
+    // A speed on the command line wins, and the file's is then not reported.
+    let v = diagnose_fixture("two_vars.mat", &["--rpm", "1700"]);
+    assert_eq!(v["speed"]["given"]["nominal"]["hz"], 1700.0 / 60.0);
+    assert!(v["speed"]["stored_in_file"].is_null());
+    let v = diagnose_fixture("two_vars.mat", &["--rpm-range", "1600:1700"]);
+    assert!(v["speed"]["given"]["range"].is_object(), "{}", v["speed"]);
+    // Two drive-end records in one file: the one whose speed is stored (X099, 1500
+    // samples; X098 has 1000), by name the other; without any stored speed, ambiguous.
+    let v = diagnose_fixture("two_records.mat", &[]);
+    assert_eq!(v["samples"], 1500);
+    assert_eq!(v["speed"]["stored_in_file"]["variable"], "X099RPM");
+    let v = diagnose_fixture(
+        "two_records.mat",
+        &["--variable", "X098_DE_time", "--rpm", "1796"],
+    );
+    assert_eq!(v["samples"], 1000);
+    let path = fixture("two_records_no_rpm.mat");
+    assert_fails(
+        &[
+            "diagnose",
+            &path,
+            "--fs",
+            "3000",
+            "--bearing",
+            "skf-6205",
+            "--rpm",
+            "1796",
+        ],
+        "holds several variables (X098_DE_time, X099_DE_time); choose one with --variable",
+    );
+    // The record of X098 stores no speed: the error says so and asks for one.
+    assert_fails(
+        &[
+            "diagnose",
+            &path,
+            "--fs",
+            "3000",
+            "--bearing",
+            "skf-6205",
+            "--variable",
+            "X098_DE_time",
+        ],
+        "two_records_no_rpm.mat stores no shaft speed; give it with --shaft-hz or --rpm",
+    );
+}
+
 #[test]
 fn negative_numbers_reach_the_range_checks() {
     let x = outer_race_like();

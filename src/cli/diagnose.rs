@@ -20,7 +20,7 @@ use machdiag::report::{
 use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
 
 use super::say;
-use super::{load, parse_feature, BearingArgs, CliError, InputArgs};
+use super::{load, load_with_speed, parse_feature, BearingArgs, CliError, InputArgs};
 
 /// Arguments of `machdiag diagnose`.
 #[derive(Debug, Args)]
@@ -32,7 +32,8 @@ pub struct DiagnoseArgs {
     pub input: InputArgs,
     #[command(flatten)]
     pub bearing: BearingArgs,
-    /// Shaft speed (Hz).
+    /// Shaft speed (Hz). Without it, --rpm or --rpm-range: the speed a .mat file stores
+    /// for its record (CWRU's X105RPM beside X105_DE_time)
     #[arg(long, conflicts_with = "rpm")]
     pub shaft_hz: Option<f64>,
     /// Shaft speed (rpm).
@@ -68,7 +69,8 @@ pub struct DiagnoseArgs {
     /// decimated with the anti-alias filter).
     #[arg(long, requires = "calibrate_on")]
     pub calibrate_fs: Option<f64>,
-    /// Shaft speed of the --calibrate-on recording in rpm (default: the recording's).
+    /// Shaft speed of the --calibrate-on recording in rpm (default: the one its file stores,
+    /// else the recording's).
     #[arg(long, requires = "calibrate_on")]
     pub calibrate_rpm: Option<f64>,
     /// False-alarm probability per record that --calibrate-on aims at.
@@ -160,6 +162,8 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     if let Some(path) = &args.plot {
         check_svg_path(path)?;
     }
+    // The shaft speed when it came from the file (CWRU's X105RPM), not from the options.
+    let mut speed_from_file = None;
     let (samples, fs, speed, source, kinematics) = match &args.file {
         None => {
             let (s, fs, shaft) = demo()?;
@@ -174,28 +178,46 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         Some(path) => {
             // The bearing first: without it no fault frequency means anything.
             let kinematics = args.bearing.kinematics(None)?;
+            let (s, fs, stored) = load_with_speed(path, &args.input)?;
             let speed =
-                match (args.shaft_hz, args.rpm, args.rpm_range) {
-                    (Some(h), _, _) => ShaftSpeed::Nominal {
+                match (args.shaft_hz, args.rpm, args.rpm_range, stored) {
+                    (Some(h), _, _, _) => ShaftSpeed::Nominal {
                         hz: h,
                         uncertainty: args.speed_uncertainty,
                     },
-                    (None, Some(r), _) => ShaftSpeed::Nominal {
+                    (None, Some(r), _, _) => ShaftSpeed::Nominal {
                         hz: r / 60.0,
                         uncertainty: args.speed_uncertainty,
                     },
-                    (None, None, Some((lo, hi))) => ShaftSpeed::Range {
+                    (None, None, Some((lo, hi)), _) => ShaftSpeed::Range {
                         low_hz: lo / 60.0,
                         high_hz: hi / 60.0,
                     },
-                    (None, None, None) => return Err(CliError::Usage(
-                        "give the shaft speed with --shaft-hz or --rpm (or --rpm-range MIN:MAX)"
-                            .into(),
-                    )),
+                    // The speed the file stores for its record (CWRU's X105RPM).
+                    (None, None, None, Some(stored)) => {
+                        let hz = stored.rpm / 60.0;
+                        speed_from_file = Some(stored);
+                        ShaftSpeed::Nominal {
+                            hz,
+                            uncertainty: args.speed_uncertainty,
+                        }
+                    }
+                    (None, None, None, None) => return Err(CliError::Usage(format!(
+                        "{} stores no shaft speed; give it with --shaft-hz or --rpm (or --rpm-range MIN:MAX)",
+                        path.display()
+                    ))),
                 };
-            let (s, fs) = load(path, &args.input)?;
             (s, fs, speed, path.display().to_string(), kinematics)
         }
+    };
+    // The table and the figure say where the speed came from; the JSON has it in `speed`.
+    let path_only = source.clone();
+    let source = match &speed_from_file {
+        Some(s) => format!(
+            "{source} (shaft speed {} rpm from its {})",
+            s.rpm, s.variable
+        ),
+        None => source,
     };
     if let ShaftSpeed::Nominal { hz, .. } = speed {
         if !(hz > 0.0 && hz.is_finite()) {
@@ -272,7 +294,10 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         fused_figure(path, &title, &samples, fs, &report, &unit_label(&args))?;
     }
     if args.json {
-        let mut v = fused_json(&source, samples.len(), fs, &pipeline, &report);
+        let mut v = fused_json(&path_only, samples.len(), fs, &pipeline, &report);
+        v["speed"]["stored_in_file"] = speed_from_file
+            .map(|s| serde_json::json!({"variable": s.variable, "rpm": s.rpm}))
+            .into();
         v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
         if let Some((healthy, c)) = &calibration {
             v["calibration"] = calibration_json(healthy, c);
@@ -310,7 +335,7 @@ fn calibrate(
     }
     let mut input = args.input.clone();
     input.fs = args.calibrate_fs.or(args.input.fs);
-    let (mut healthy, hfs) = load(path, &input)?;
+    let (mut healthy, hfs, stored) = load_with_speed(path, &input)?;
     if hfs != fs {
         let Some(factor) = decimation_factor(hfs, fs) else {
             return Err(CliError::Usage(format!(
@@ -321,7 +346,8 @@ fn calibrate(
         healthy = decimate(&healthy, factor)?;
     }
     let mut healthy_pipeline = pipeline.clone();
-    if let Some(rpm) = args.calibrate_rpm {
+    // The healthy record's own speed: --calibrate-rpm, else the one its file stores.
+    if let Some(rpm) = args.calibrate_rpm.or(stored.map(|s| s.rpm)) {
         if !(rpm > 0.0 && rpm.is_finite()) {
             return Err(CliError::Usage(format!(
                 "--calibrate-rpm must be positive, got {rpm}"

@@ -91,7 +91,8 @@ pub struct InputArgs {
     /// CSV column: 0-based index or header name (default: the last column).
     #[arg(long)]
     pub column: Option<String>,
-    /// .mat variable name, e.g. X105_DE_time (default: the only one, or the *_DE_time one).
+    /// .mat variable name, e.g. X105_DE_time (default: the only one, or the *_DE_time one; of
+    /// several, the one whose record stores its speed, X099_DE_time beside X099RPM).
     #[arg(long)]
     pub variable: Option<String>,
     /// WAV channel (0-based).
@@ -179,6 +180,14 @@ pub fn comma_list(s: &str) -> Vec<String> {
 
 /// Reads `path` with the input options; returns the (windowed) samples and the sampling rate.
 pub fn load(path: &std::path::Path, args: &InputArgs) -> Result<(Vec<f64>, f64), CliError> {
+    load_with_speed(path, args).map(|(samples, fs, _)| (samples, fs))
+}
+
+/// As [`load`], and the shaft speed the file stores for the samples, if any.
+pub fn load_with_speed(
+    path: &std::path::Path,
+    args: &InputArgs,
+) -> Result<(Vec<f64>, f64, Option<input::StoredSpeed>), CliError> {
     let format = match args.format {
         Some(f) => f,
         None => Format::from_path(path)?,
@@ -200,7 +209,7 @@ pub fn load(path: &std::path::Path, args: &InputArgs) -> Result<(Vec<f64>, f64),
         }
     };
     let samples = window(rec.samples, fs, args.start, args.seconds)?;
-    Ok((samples, fs))
+    Ok((samples, fs, rec.stored_speed))
 }
 
 /// Cuts `[start, start + seconds)` out of `samples`.
