@@ -1,7 +1,7 @@
 """Type stubs of machdiag's Rust extension module (docstrings with units are on the
 functions themselves: help(machdiag.diagnose))."""
 from os import PathLike
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -72,9 +72,16 @@ def envelope_spectrum(x: ArrayLike, fs: float, band_hz: Optional[Tuple[float, fl
 def kurtogram(x: ArrayLike, fs: float, levels: Optional[int] = None) -> Dict[str, Any]: ...
 def spectral_kurtosis(x: ArrayLike, fs: float, nperseg: int = 256) -> Tuple[FloatArray, FloatArray]: ...
 
+@overload
 def read_recording(path: Union[str, PathLike], *, format: Optional[str] = None,
                    column: Optional[str] = None, variable: Optional[str] = None,
-                   channel: int = 0) -> Tuple[FloatArray, Optional[float]]: ...
+                   channel: int = 0,
+                   return_rpm: Literal[False] = False) -> Tuple[FloatArray, Optional[float]]: ...
+@overload
+def read_recording(path: Union[str, PathLike], *, format: Optional[str] = None,
+                   column: Optional[str] = None, variable: Optional[str] = None,
+                   channel: int = 0, return_rpm: Literal[True]
+                   ) -> Tuple[FloatArray, Optional[float], Optional[float]]: ...
 
 def simulate_bearing(bearing: str = "mb-er16k", fault: Union[str, Sequence[str], None] = None, *,
                      width_mm: Optional[float] = None, depth_mm: Optional[float] = None,

@@ -6,9 +6,11 @@
 Each recording is a file: ``.npy`` (one-dimensional array), or what ``machdiag
 diagnose`` reads (`machdiag.read_recording`): ``.csv`` (the last column, any dialect),
 ``.wav`` (the first channel, its own rate), ``.mat`` (the only or the ``*_DE_time``
-variable), ``.f32`` / ``.f64`` (raw little-endian samples). A ``manifest.csv`` in the folder (columns ``name`` and any of ``sampling_hz``,
-``rpm``, ``bearing``; the CWRU folder's manifest is one) gives each file its own sampling
-rate, speed and bearing; the keyword arguments are the defaults for what it does not say.
+variable), ``.f32`` / ``.f64`` (raw little-endian samples). A ``manifest.csv`` in the folder
+(columns ``name`` and any of ``sampling_hz``, ``rpm``, ``bearing``; the CWRU folder's
+manifest is one) gives each file its own sampling rate, speed and bearing; the keyword
+arguments are the defaults for what it does not say, and without either a file's own
+stored rate (WAV) and speed (a CWRU .mat file's ``X105RPM``) are used.
 
 With ``client=None`` the work runs on Dask's default scheduler (threads: machdiag releases
 the GIL); pass a ``dask.distributed.Client`` to run it on a cluster (a ``LocalCluster`` here,
@@ -29,12 +31,13 @@ SUFFIXES = (".npy", ".f32", ".f64", ".csv", ".wav", ".mat")
 
 
 def read_recording(path):
-    """The samples of one recording and the rate it stores, if any: ``.npy`` by NumPy, the
-    other formats as the command line reads them (`machdiag.read_recording`)."""
+    """The samples of one recording and the rate and shaft speed (rpm) it stores, if any:
+    ``.npy`` by NumPy, the other formats as the command line reads them
+    (`machdiag.read_recording`)."""
     path = pathlib.Path(path)
     if path.suffix.lower() == ".npy":
-        return np.load(path), None
-    return _core.read_recording(path)
+        return np.load(path), None, None
+    return _core.read_recording(path, return_rpm=True)
 
 
 def read_manifest(folder):
@@ -73,15 +76,16 @@ def diagnose_job(job):
            "bearing": job["bearing"], "seconds": None, "error": None}
     start = time.perf_counter()
     try:
-        x, stored_fs = read_recording(job["path"])
+        x, stored_fs, stored_rpm = read_recording(job["path"])
         fs = job["fs"] or stored_fs
+        rpm = job["rpm"] or stored_rpm
         if fs is None:
             raise ValueError(f"{job['name']}: no sampling rate (give fs= or a manifest)")
-        if job["rpm"] is None:
+        if rpm is None:
             raise ValueError(f"{job['name']}: no speed (give rpm= or a manifest)")
-        d = _core.diagnose(x, fs, rpm=job["rpm"], bearing=job["bearing"],
+        d = _core.diagnose(x, fs, rpm=rpm, bearing=job["bearing"],
                            source=os.path.basename(job["path"]))
-        row.update(verdict=d.verdict, margin=d.margin, fs=fs, **d.indicators)
+        row.update(verdict=d.verdict, margin=d.margin, fs=fs, rpm=rpm, **d.indicators)
     except (ValueError, TypeError, OSError) as e:
         row["error"] = str(e)
     row["seconds"] = time.perf_counter() - start

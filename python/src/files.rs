@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use machdiag::input::{self, Format, Selection};
 use numpy::PyArray1;
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 use crate::arrays::value_error;
 
@@ -15,9 +16,12 @@ use crate::arrays::value_error;
 /// `format` (`csv`, `wav`, `mat`, `f32`, `f64`) overrides the extension.
 ///
 /// Returns `(samples, fs)`: a float64 array and the sampling rate the file stores (Hz), or
-/// None when it stores none (give it to `diagnose`).
+/// None when it stores none (give it to `diagnose`). With `return_rpm=True`,
+/// `(samples, fs, rpm)`: also the shaft speed the file stores for the record (rpm; a .mat
+/// file's `X105RPM` beside `X105_DE_time`, the CWRU convention), or None.
 #[pyfunction]
-#[pyo3(signature = (path, *, format = None, column = None, variable = None, channel = 0))]
+#[pyo3(signature = (path, *, format = None, column = None, variable = None, channel = 0,
+    return_rpm = false))]
 pub fn read_recording<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -25,7 +29,8 @@ pub fn read_recording<'py>(
     column: Option<String>,
     variable: Option<String>,
     channel: usize,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Option<f64>)> {
+    return_rpm: bool,
+) -> PyResult<Bound<'py, PyTuple>> {
     let format = match format {
         Some(name) => Format::from_name(&name).ok_or_else(|| {
             value_error(format!("unknown format '{name}' (csv, wav, mat, f32, f64)"))
@@ -40,5 +45,11 @@ pub fn read_recording<'py>(
     let rec = py
         .detach(|| input::read(&path, format, &selection))
         .map_err(value_error)?;
-    Ok((PyArray1::from_vec(py, rec.samples), rec.sampling_hz))
+    let samples = PyArray1::from_vec(py, rec.samples);
+    if return_rpm {
+        let rpm = rec.stored_speed.map(|s| s.rpm);
+        (samples, rec.sampling_hz, rpm).into_pyobject(py)
+    } else {
+        (samples, rec.sampling_hz).into_pyobject(py)
+    }
 }

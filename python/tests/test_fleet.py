@@ -74,3 +74,23 @@ def test_fleet_example_script(tmp_path, capsys):
     with open(out_csv) as fh:
         rows = list(csv.DictReader(fh))
     assert {r["name"]: r["verdict"] for r in rows if r["verdict"]} == want
+
+
+def test_a_mat_files_own_speed_when_neither_manifest_nor_keyword_gives_one(tmp_path):
+    # A CWRU-style .mat file: X200_DE_time and its speed X200RPM (1750 rpm, not the
+    # module's RPM); the job has no rpm, so the file's is used and reported.
+    savemat = pytest.importorskip("scipy.io").savemat
+    from machdiag.fleet import diagnose_job, jobs
+
+    rpm = 1750.0
+    f = machdiag.fault_frequencies("skf-6205", rpm / 60)
+    x = impacts(f["bpfo"], fs=FS, seconds=2.0, noise=0.5, seed=30)
+    savemat(tmp_path / "outer.mat", {"X200_DE_time": x.reshape(-1, 1), "X200RPM": [[rpm]]})
+    savemat(tmp_path / "nospeed.mat", {"X201_DE_time": x.reshape(-1, 1)})
+    y, fs, stored = machdiag.read_recording(tmp_path / "outer.mat", return_rpm=True)
+    assert fs is None and stored == rpm
+    np.testing.assert_array_equal(y, x)
+    by = {j["name"]: diagnose_job(j) for j in jobs(tmp_path, fs=FS, bearing="skf-6205")}
+    assert by["outer"]["error"] is None, by["outer"]
+    assert by["outer"]["rpm"] == rpm and by["outer"]["verdict"] == "outer_race"
+    assert "no speed" in by["nospeed"]["error"]
