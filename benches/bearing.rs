@@ -30,6 +30,8 @@ fn model(faulty: bool) -> BearingModel {
         } else {
             vec![]
         },
+        // The cage-less model of the dissertation (and of the SciPy peer).
+        cage: false,
         ..BearingScenario::default()
     }
     .model()

@@ -96,6 +96,8 @@ fn main() {
             depth_mm: 1.0,
             location_deg: 0.0,
         }],
+        // The dissertation's cage-less model.
+        cage: false,
         ..BearingScenario::default()
     }
     .model()

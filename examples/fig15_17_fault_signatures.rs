@@ -49,6 +49,9 @@ fn main() {
         let mut scenario = BearingScenario::with_fault(site, width_mm, depth_mm, 0.0);
         scenario.options.duration_s = duration;
         scenario.options.solver = solver;
+        // The dissertation's model has no cage (its balls keep their spacing for the
+        // second simulated here).
+        scenario.cage = false;
         let run = scenario.run(&mut ()).expect("simulation runs");
         let (signal, _) = run.accelerations();
         let fs = scenario.options.fs;

@@ -38,6 +38,8 @@ fn simulate(
 ) -> Case {
     let mut scenario = BearingScenario::with_fault(site, width_mm, depth_mm, 0.0);
     scenario.shaft_mass_kg = shaft_mass_kg;
+    // The dissertation's cage-less model.
+    scenario.cage = false;
     scenario.options.structure = structure;
     scenario.options.duration_s = duration;
     scenario.options.solver = solver;

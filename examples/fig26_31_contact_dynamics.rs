@@ -61,6 +61,8 @@ fn main() {
                     settle_s: 0.0005,
                     ..SimulationOptions::default()
                 },
+                // The dissertation's cage-less model.
+                cage: false,
                 ..BearingScenario::default()
             };
             let run = scenario.run(&mut ()).expect("simulation runs");

@@ -55,7 +55,11 @@ fn main() {
         .par_iter()
         .enumerate()
         .map(|(i, (_, site))| {
-            let mut scenario = BearingScenario::default();
+            // The dissertation's cage-less model.
+            let mut scenario = BearingScenario {
+                cage: false,
+                ..BearingScenario::default()
+            };
             scenario.options.duration_s = duration;
             scenario.options.solver = solver;
             scenario.options.structure = Some(structure);

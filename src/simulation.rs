@@ -160,6 +160,22 @@ pub fn roughness_specs(
         .collect()
 }
 
+/// Whether `name` (`simulate --cage`, Python's `cage=`) asks for the pressed-steel cage
+/// (`pressed-steel`) or none (`none`), any case.
+///
+/// # Errors
+///
+/// For another name, `unknown cage 'NAME' (pressed-steel, none)`.
+pub fn cage_named(name: &str) -> Result<bool, String> {
+    if name.eq_ignore_ascii_case("pressed-steel") {
+        Ok(true)
+    } else if name.eq_ignore_ascii_case("none") {
+        Ok(false)
+    } else {
+        Err(format!("unknown cage '{name}' (pressed-steel, none)"))
+    }
+}
+
 /// The integrator `name` names, as `simulate --solver` takes it.
 ///
 /// # Errors
@@ -215,6 +231,10 @@ pub struct BearingScenario {
     /// shaft and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load
     /// on the bearing.
     pub shaft_mass_kg: f64,
+    /// A pressed-steel cage keeps the balls apart ([`rebearing::Cage::pressed_steel`],
+    /// the default); `false` is the dissertation's cage-less model, whose balls drift
+    /// until two meet after about a second ([`BearingError::BallsMeet`]).
+    pub cage: bool,
     /// What to integrate and record.
     pub options: SimulationOptions,
 }
@@ -230,6 +250,7 @@ impl Default for BearingScenario {
             load_n: 110.0,
             clearance_mm: 0.0,
             shaft_mass_kg: 0.0,
+            cage: true,
             options: SimulationOptions {
                 duration_s: 1.0,
                 ..SimulationOptions::default()
@@ -327,6 +348,12 @@ impl BearingScenario {
             });
         }
         config.inner_mass_kg += self.shaft_mass_kg;
+        if self.cage {
+            config.cage = Some(rebearing::Cage::pressed_steel(
+                &g,
+                config.contact_damping_s,
+            )?);
+        }
         for f in &self.faults {
             if !f.location_deg.is_finite() {
                 return Err(BearingError::InvalidOperatingPoint {
@@ -432,6 +459,11 @@ impl BearingScenario {
                 "ball_mass_kg": g.ball_mass_kg(),
                 "housing_stiffness_n_m": run.model.config().housing_stiffness_n_m.0,
                 "housing_damping_n_s_m": run.model.config().housing_damping_n_s_m.0,
+                "cage": run.model.config().cage.map(|c| json!({
+                    "inertia_kg_m2": c.inertia_kg_m2, "pocket_clearance_m": c.clearance_m,
+                    "pocket_stiffness_n_m": c.stiffness_n_m,
+                    "pocket_damping_n_s_m": c.damping_n_s_m,
+                })),
             },
             "fault_frequencies_hz": freqs.map(|f| json!({
                 "bpfi": f.bpfi_hz, "bpfo": f.bpfo_hz, "ball": f.ball_fault_hz,

@@ -25,6 +25,8 @@ fn write_peer_case() {
             } else {
                 vec![]
             },
+            // The cage-less model of the dissertation (and of the SciPy peer).
+            cage: false,
             ..BearingScenario::default()
         };
         let m = scenario.model().unwrap();

@@ -125,6 +125,35 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
     assert_fails(&with(&["--fault", "ball", "--depth-mm", "9"]), "depth");
     assert_fails(&with(&["--solver", "euler"]), "unknown solver");
     assert_fails(
+        &with(&["--cage", "brass"]),
+        "unknown cage 'brass' (pressed-steel, none)",
+    );
+    // Without a cage the 6203's balls meet within its first second: an error, not a record
+    // of balls passing through each other (with the default cage the same run works:
+    // rebearing/tests/cage.rs).
+    let out = temp("cageless.wav").display().to_string();
+    assert_fails(
+        &[
+            "simulate",
+            "--quiet",
+            "--bearing",
+            "skf-6203",
+            "--speed-hz",
+            "29.95",
+            "--cage",
+            "none",
+            "--settle-s",
+            "0",
+            "--duration-s",
+            "1",
+            "--fs",
+            "2000",
+            "--out",
+            &out,
+        ],
+        "meet at t = ",
+    );
+    assert_fails(
         &["simulate", "--quiet", "--out", "signal.txt"],
         "--out must end in .csv or .wav",
     );

@@ -4,7 +4,7 @@ use machdiag::bearing::SimulationOptions;
 use machdiag::core::System;
 use machdiag::motor_study::{startup, EkfStudy, ObservabilityStudy};
 use machdiag::simulation::{
-    fault_specs, roughness_specs, solver_named, structure_named, BearingScenario,
+    cage_named, fault_specs, roughness_specs, solver_named, structure_named, BearingScenario,
     DEFAULT_SENSOR_NOISE_M_S2,
 };
 use numpy::PyArray1;
@@ -32,14 +32,16 @@ fn names(v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vec<String>> {
 /// (default the dissertation's sizes) on the `inner`/`outer` race or a `ball`, optionally
 /// rough surfaces (`rough=`, with `rough_rms_um` and `rough_correlation_mm`), on the rig's
 /// machine structure (`structure="rig"`, or `"none"` for a rigid foundation), with
-/// accelerometer noise `noise_m_s2` (RMS, m/s²).
+/// accelerometer noise `noise_m_s2` (RMS, m/s²), with a pressed-steel cage keeping the
+/// balls apart (`cage="none"`: the dissertation's cage-less model, which raises a
+/// ValueError when two balls meet, about a second into a run).
 ///
 /// Returns a dict: `t` (s), every output channel as an array (`accel_v`, `accel_h`: the
 /// housing's vertical and horizontal acceleration in m/s², ...), `fs`, and `metadata`
 /// (what `simulate` writes beside its output: geometry, fault frequencies, solver
 /// statistics, wall time, real-time factor). `fault=None` simulates a healthy bearing.
 #[pyfunction]
-#[pyo3(signature = (bearing = "mb-er16k", fault = None, *, width_mm = None, depth_mm = None, location_deg = 0.0, speed_hz = 35.0, load_n = 110.0, duration_s = 1.0, fs = 76800.0, settle_s = 0.05, structure = "rig", noise_m_s2 = DEFAULT_SENSOR_NOISE_M_S2, noise_seed = 1, rough = None, rough_rms_um = 1.0, rough_correlation_mm = 0.3, rough_seed = 1, clearance_mm = 0.0, shaft_mass_kg = 0.0, solver = "lawson-ssprk43", rtol = 1e-6, atol_scale = 1.0))]
+#[pyo3(signature = (bearing = "mb-er16k", fault = None, *, width_mm = None, depth_mm = None, location_deg = 0.0, speed_hz = 35.0, load_n = 110.0, duration_s = 1.0, fs = 76800.0, settle_s = 0.05, structure = "rig", noise_m_s2 = DEFAULT_SENSOR_NOISE_M_S2, noise_seed = 1, rough = None, rough_rms_um = 1.0, rough_correlation_mm = 0.3, rough_seed = 1, clearance_mm = 0.0, shaft_mass_kg = 0.0, cage = "pressed-steel", solver = "lawson-ssprk43", rtol = 1e-6, atol_scale = 1.0))]
 pub fn simulate_bearing<'py>(
     py: Python<'py>,
     bearing: &str,
@@ -61,6 +63,7 @@ pub fn simulate_bearing<'py>(
     rough_seed: u64,
     clearance_mm: f64,
     shaft_mass_kg: f64,
+    cage: &str,
     solver: &str,
     rtol: f64,
     atol_scale: f64,
@@ -82,6 +85,7 @@ pub fn simulate_bearing<'py>(
         load_n,
         clearance_mm,
         shaft_mass_kg,
+        cage: cage_named(cage).map_err(value_error)?,
         options: SimulationOptions {
             duration_s,
             fs,

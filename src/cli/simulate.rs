@@ -7,7 +7,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use machdiag::bearing::SimulationOptions;
 use machdiag::simulation::{
-    fault_specs, roughness_specs, solver_named, structure_named, write_csv, write_wav,
+    cage_named, fault_specs, roughness_specs, solver_named, structure_named, write_csv, write_wav,
     BearingScenario, DEFAULT_SENSOR_NOISE_M_S2,
 };
 
@@ -57,6 +57,11 @@ pub struct SimulateArgs {
     /// and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load.
     #[arg(long, default_value_t = 0.0)]
     pub shaft_mass_kg: f64,
+    /// Cage: pressed-steel (keeps the balls apart; parameters from the geometry, see
+    /// docs/BEARING_MODEL.md) or none (the dissertation's model: the balls drift until two
+    /// meet, after about a second, and the run stops there with an error)
+    #[arg(long, default_value = "pressed-steel")]
+    pub cage: String,
     /// Recorded duration (s).
     #[arg(long, default_value_t = 1.0)]
     pub duration_s: f64,
@@ -128,6 +133,7 @@ impl SimulateArgs {
             load_n: self.load_n,
             clearance_mm: self.clearance_mm,
             shaft_mass_kg: self.shaft_mass_kg,
+            cage: cage_named(&self.cage).map_err(CliError::Usage)?,
             options: SimulationOptions {
                 duration_s: self.duration_s,
                 fs: self.fs,

@@ -64,6 +64,11 @@ pub struct BearingModelConfig {
     pub roughness: Vec<Roughness>,
     /// Include gravity on every body.
     pub gravity: bool,
+    /// The cage that keeps the balls apart ([`crate::cage`]); `None`, the dissertation's
+    /// model, lets them drift in the unloaded zone until two meet (about a second of
+    /// simulated time), where [`crate::simulate()`] stops with
+    /// [`BearingError::BallsMeet`].
+    pub cage: Option<crate::cage::Cage>,
 }
 
 impl BearingModelConfig {
@@ -94,6 +99,7 @@ impl BearingModelConfig {
             faults: Vec::new(),
             roughness: Vec::new(),
             gravity: true,
+            cage: None,
         }
     }
 }
@@ -173,6 +179,8 @@ pub struct BearingModel<T = BoundaryLubrication> {
     arch: pulp::Arch,
     /// The constants of [`BearingModel::rhs_f64`].
     lane_constants: crate::vectorized_rhs::Constants,
+    /// (cos, sin) of each pocket's angle from the cage's reference, 2πk/Z.
+    pocket_turns: Vec<(f64, f64)>,
 }
 
 /// A fault with what the right-hand side needs precomputed: its centre direction in the
@@ -494,6 +502,26 @@ impl<T: TractionLaw> BearingModel<T> {
         let r = geometry.ball_diameter_m() / 2.0;
         let placed = PlacedFaults::new(&config.faults, &config.roughness, &geometry)?;
         let ball_inertia = 0.4 * ball_mass * r * r;
+        if let Some(cage) = &config.cage {
+            cage.validate()?;
+            // The same check as the pressed-steel cage's: room for bars between the balls.
+            let z = geometry.balls() as f64;
+            if std::f64::consts::PI * geometry.pitch_diameter_m() / z <= geometry.ball_diameter_m()
+            {
+                return Err(BearingError::InvalidGeometry {
+                    reason: format!(
+                        "{} balls touch each other on the pitch circle: no room for a cage",
+                        geometry.balls()
+                    ),
+                });
+            }
+        }
+        let pocket_turns = (0..geometry.balls())
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / geometry.balls() as f64;
+                (a.cos(), a.sin())
+            })
+            .collect();
         let lane_constants = crate::vectorized_rhs::Constants::new(
             &geometry,
             (&inner, &outer),
@@ -511,6 +539,7 @@ impl<T: TractionLaw> BearingModel<T> {
             placed,
             arch: pulp::Arch::new(),
             lane_constants,
+            pocket_turns,
         })
     }
 
@@ -562,6 +591,39 @@ impl<T: TractionLaw> BearingModel<T> {
     /// Index of the outer ring's first state.
     pub fn outer_index(&self) -> usize {
         5 + 6 * self.balls()
+    }
+
+    /// Index of the cage's angle (its speed follows), after the outer ring's four states;
+    /// `None` without a cage.
+    pub fn cage_index(&self) -> Option<usize> {
+        self.config.cage.map(|_| self.outer_index() + 4)
+    }
+
+    /// The pocket contacts' forces on the balls, added to their accelerations in `dx`, and
+    /// the cage's derivatives ([`crate::cage`]). Nothing without a cage.
+    #[inline]
+    pub(crate) fn cage_derivatives<S: Scalar>(&self, x: &[S], dx: &mut [S]) {
+        let (Some(cage), Some(c)) = (&self.config.cage, self.cage_index()) else {
+            return;
+        };
+        let (theta, speed) = (x[c], x[c + 1]);
+        let (cos0, sin0) = (theta.cos(), theta.sin());
+        let mut torque = S::zero();
+        for (k, &(ck, sk)) in self.pocket_turns.iter().enumerate() {
+            let u = (cos0 * ck - sin0 * sk, sin0 * ck + cos0 * sk);
+            let b = Self::ball_index(k);
+            if let Some(p) =
+                crate::cage::pocket_contact(cage, u, speed, (x[b], x[b + 1]), (x[b + 3], x[b + 4]))
+            {
+                // The wall pushes the ball back along ∓u⊥; the ball turns the cage.
+                let push = p.force * (-p.side / self.ball_mass);
+                dx[b + 3] += push * p.normal.0;
+                dx[b + 4] += push * p.normal.1;
+                torque += p.force * p.side * p.lever;
+            }
+        }
+        dx[c] = speed;
+        dx[c + 1] = torque / cage.inertia_kg_m2;
     }
 
     /// The inner and outer contact constants.
@@ -895,6 +957,7 @@ impl<T: TractionLaw> BearingModel<T> {
                 out[4 * k + 3] = c.delta_outer;
             }
         }
+        self.cage_derivatives(x, dx);
         self.ring_derivatives(x, p, &rings, fi, fo, dx)
     }
 
@@ -968,6 +1031,10 @@ impl<T: TractionLaw> BearingModel<T> {
             atol.extend_from_slice(&[1e-10, 1e-10, 1e-6, 1e-5, 1e-5, 1e-2]);
         }
         atol.extend_from_slice(&[1e-13, 1e-13, 1e-8, 1e-8]);
+        if self.config.cage.is_some() {
+            // The cage: 10⁻⁶ rad (2·10⁻⁸ m at a 40 mm pitch circle), 10⁻³ rad/s.
+            atol.extend_from_slice(&[1e-6, 1e-3]);
+        }
         atol.iter().map(|a| a * scale).collect()
     }
 
@@ -1022,6 +1089,11 @@ impl<T: TractionLaw> BearingModel<T> {
             x[b + 4] = wc * orbit_radius * a.cos();
             x[b + 5] = spin;
         }
+        if let Some(c) = self.cage_index() {
+            // Every ball centred in its pocket, the cage turning with them.
+            x[c] = -std::f64::consts::FRAC_PI_2;
+            x[c + 1] = wc;
+        }
         Ok(x)
     }
 }
@@ -1054,7 +1126,7 @@ impl<T: TractionLaw> BearingModel<T> {
 
 impl<T: TractionLaw> System for BearingModel<T> {
     fn n_states(&self) -> usize {
-        9 + 6 * self.balls()
+        9 + 6 * self.balls() + if self.config.cage.is_some() { 2 } else { 0 }
     }
     fn n_params(&self) -> usize {
         2
@@ -1093,6 +1165,9 @@ impl<T: TractionLaw> System for BearingModel<T> {
                 .iter()
                 .map(|s| s.to_string()),
         );
+        if self.config.cage.is_some() {
+            n.extend(["cage_angle".to_string(), "cage_speed".to_string()]);
+        }
         n
     }
     fn param_names(&self) -> Vec<String> {

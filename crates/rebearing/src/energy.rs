@@ -5,7 +5,7 @@
 //! (gravity and the constant radial load), the model's equations give exactly
 //!
 //! $$ \dot E = P_\text{drive} + P_\text{fault} - P_\text{contact damping} - P_\text{slip}
-//!            - P_\text{housing damping}, $$
+//!            - P_\text{housing damping} - P_\text{cage damping}, $$
 //!
 //! where P_drive = −ωᵢ Rᵢ Σ T is the power the prescribed-speed drive feeds through the
 //! inner-race tractions T, P_slip = Σ T·(u_ball − u_race) ≥ 0 the traction loss, the contact
@@ -13,7 +13,8 @@
 //! force is clamped at zero), and P_fault = −Σ Kδ^{3/2}·ż is the work of the fault drop z:
 //! the model applies the contact force along the line of centres even inside a dent, so
 //! the dent's edges act as a (small) non-conservative source. It is zero for a healthy
-//! bearing.
+//! bearing. With a cage ([`crate::cage`]) E also holds its kinetic energy ½J_cω_c² and the
+//! pocket springs' ½kp², and P_cage damping = Σ (F − kp)·ṗ is the pocket dampers' loss.
 
 use bondgraph_core::System;
 use num_complex::Complex64;
@@ -25,10 +26,11 @@ use crate::traction::TractionLaw;
 /// Stored energy of a state (J).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StoredEnergy {
-    /// Kinetic energy of the ring translations and the balls' translation and spin (the
-    /// inner ring's constant rotational energy is left out: its speed is prescribed).
+    /// Kinetic energy of the ring translations, the balls' translation and spin and the
+    /// cage's rotation (the inner ring's constant rotational energy is left out: its speed
+    /// is prescribed).
     pub kinetic_j: f64,
-    /// Hertz contacts and housing springs.
+    /// Hertz contacts, housing springs and cage pockets.
     pub elastic_j: f64,
     /// Gravity and the radial load (a constant force on the inner ring).
     pub potential_j: f64,
@@ -54,6 +56,8 @@ pub struct PowerFlows {
     pub slip_w: f64,
     /// Lost in the housing dampers.
     pub housing_damping_w: f64,
+    /// Lost in the cage pockets' dampers (zero without a cage).
+    pub cage_damping_w: f64,
 }
 
 impl PowerFlows {
@@ -63,6 +67,7 @@ impl PowerFlows {
             - self.contact_damping_w
             - self.slip_w
             - self.housing_damping_w
+            - self.cage_damping_w
     }
 }
 
@@ -102,6 +107,12 @@ impl<T: TractionLaw> BearingModel<T> {
                     e.elastic_j += 0.4 * k_hertz * delta.powf(2.5);
                 }
             }
+        }
+        self.for_each_pocket_contact(x, |_, contact, cage| {
+            e.elastic_j += 0.5 * cage.stiffness_n_m * contact.penetration * contact.penetration;
+        });
+        if let (Some(cage), Some(c)) = (&cfg.cage, self.cage_index()) {
+            e.kinetic_j += 0.5 * cage.inertia_kg_m2 * x[c + 1] * x[c + 1];
         }
         Ok(e)
     }
@@ -167,7 +178,36 @@ impl<T: TractionLaw> BearingModel<T> {
             flows.slip_w += c.traction_inner * c.slip_inner + c.traction_outer * c.slip_outer;
             flows.drive_w -= wi * ri * c.traction_inner;
         }
+        self.for_each_pocket_contact(x, |_, contact, cage| {
+            let elastic = cage.stiffness_n_m * contact.penetration;
+            flows.cage_damping_w += (contact.force - elastic) * contact.rate;
+        });
         Ok(flows)
+    }
+
+    /// Calls `f(ball, contact, cage)` for every ball touching a wall of its pocket.
+    fn for_each_pocket_contact(
+        &self,
+        x: &[f64],
+        mut f: impl FnMut(usize, &crate::cage::PocketContact<f64>, &crate::cage::Cage),
+    ) {
+        let (Some(cage), Some(c)) = (&self.config().cage, self.cage_index()) else {
+            return;
+        };
+        let z = self.balls() as f64;
+        for k in 0..self.balls() {
+            let a = x[c] + std::f64::consts::TAU * k as f64 / z;
+            let b = Self::ball_index(k);
+            if let Some(contact) = crate::cage::pocket_contact(
+                cage,
+                (a.cos(), a.sin()),
+                x[c + 1],
+                (x[b], x[b + 1]),
+                (x[b + 3], x[b + 4]),
+            ) {
+                f(k, &contact, cage);
+            }
+        }
     }
 
     fn shaft_rad_s_of(&self, p: &[f64]) -> f64 {

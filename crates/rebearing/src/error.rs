@@ -88,6 +88,26 @@ pub enum BearingError {
         /// Its value.
         value: f64,
     },
+    /// Two neighbouring balls of a model without a cage came closer than a ball diameter:
+    /// nothing keeps their spacing in the unloaded zone, and they would pass through each
+    /// other ([`crate::cage`]).
+    #[error(
+        "balls {first} and {second} meet at t = {time_s:.3} s (centres {distance_mm:.3} mm \
+         apart, ball diameter {diameter_mm:.3} mm): the model has no cage to keep them apart; \
+         give it one (BearingModelConfig::cage, `simulate --cage pressed-steel`) or simulate less"
+    )]
+    BallsMeet {
+        /// Time (s, from the start of the integration).
+        time_s: f64,
+        /// The first ball's index.
+        first: usize,
+        /// Its neighbour's.
+        second: usize,
+        /// Their centres' distance (mm).
+        distance_mm: f64,
+        /// The ball diameter (mm).
+        diameter_mm: f64,
+    },
     /// An iterative solution did not converge.
     #[error("{what} did not converge (last residual {residual:e})")]
     NoConvergence {

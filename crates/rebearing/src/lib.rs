@@ -75,6 +75,7 @@
 #![warn(missing_docs)]
 
 pub mod bond_graph;
+pub mod cage;
 pub mod dynamics;
 pub mod energy;
 pub mod error;
@@ -91,6 +92,7 @@ pub mod structure;
 pub mod traction;
 pub mod vectorized_rhs;
 
+pub use cage::Cage;
 pub use dynamics::{BearingModel, BearingModelConfig};
 pub use energy::{PowerFlows, StoredEnergy};
 pub use error::BearingError;

@@ -228,6 +228,8 @@ pub fn simulate<T: TractionLaw, O: Observer>(
             .map(|_| (model, Vec::with_capacity(2 * n))),
     };
     let mut stats = Stats::default();
+    // Set when two balls of a cage-less model meet (the run stops there).
+    let met: std::cell::RefCell<Option<BearingError>> = std::cell::RefCell::new(None);
     let mut run = |x: &mut Vec<f64>,
                    from: f64,
                    to: f64,
@@ -235,10 +237,15 @@ pub fn simulate<T: TractionLaw, O: Observer>(
                    rec: Option<&mut ForceRecorder<'_, T>>|
      -> Result<Outcome, CoreError> {
         let mut none = NoSamples;
-        let mut both = Both(
+        let mut inner = Both(
             rec.map_or(&mut none as &mut dyn Observer, |r| r),
             &mut *observer,
         );
+        let mut both = MeetingGuard {
+            inner: &mut inner,
+            model,
+            met: &met,
+        };
         match options.solver {
             Solver::Imex => {
                 let mut ode = BearingOde::new(model, &p)?;
@@ -271,9 +278,15 @@ pub fn simulate<T: TractionLaw, O: Observer>(
     };
     if options.settle_s > 0.0 {
         let out = run(&mut x, 0.0, t0, &SampleGrid::None, None).map_err(|e| failure(model, e))?;
+        if let Some(e) = met.take() {
+            return Err(e);
+        }
         stats = out.stats;
     }
     let out = run(&mut x, t0, t_end, &grid, Some(&mut rec)).map_err(|e| failure(model, e))?;
+    if let Some(e) = met.take() {
+        return Err(e);
+    }
     stats.accepted_steps += out.stats.accepted_steps;
     stats.rejected_steps += out.stats.rejected_steps;
     stats.rhs_evaluations += out.stats.rhs_evaluations;
@@ -395,6 +408,47 @@ impl Observer for Both<'_, '_> {
     }
     fn on_sample(&mut self, i: usize, t: f64, x: &[f64]) -> bondgraph_core::integrate::Control {
         self.0.on_sample(i, t, x)
+    }
+}
+
+/// Stops a run of a cage-less model when two neighbouring balls come closer than a ball
+/// diameter ([`BearingError::BallsMeet`]); otherwise passes everything to `inner`.
+struct MeetingGuard<'a, 'b, T> {
+    inner: &'a mut dyn Observer,
+    model: &'b BearingModel<T>,
+    met: &'a std::cell::RefCell<Option<BearingError>>,
+}
+
+impl<T: TractionLaw> Observer for MeetingGuard<'_, '_, T> {
+    fn on_step(&mut self, t: f64, x: &[f64], s: &Stats) -> bondgraph_core::integrate::Control {
+        let m = self.model;
+        if m.config().cage.is_none() && m.balls() > 1 {
+            let d = m.geometry().ball_diameter_m();
+            let z = m.balls();
+            for k in 0..z {
+                let l = (k + 1) % z;
+                let (a, b) = (
+                    BearingModel::<T>::ball_index(k),
+                    BearingModel::<T>::ball_index(l),
+                );
+                let (dx, dy) = (x[a] - x[b], x[a + 1] - x[b + 1]);
+                let distance = (dx * dx + dy * dy).sqrt();
+                if distance < d {
+                    *self.met.borrow_mut() = Some(BearingError::BallsMeet {
+                        time_s: t,
+                        first: k.min(l),
+                        second: k.max(l),
+                        distance_mm: distance * 1e3,
+                        diameter_mm: d * 1e3,
+                    });
+                    return bondgraph_core::integrate::Control::Stop;
+                }
+            }
+        }
+        self.inner.on_step(t, x, s)
+    }
+    fn on_sample(&mut self, i: usize, t: f64, x: &[f64]) -> bondgraph_core::integrate::Control {
+        self.inner.on_sample(i, t, x)
     }
 }
 

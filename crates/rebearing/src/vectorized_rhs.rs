@@ -196,6 +196,8 @@ impl<T: TractionLaw> BearingModel<T> {
         }
         let fi = (on_inner[0].sum(), on_inner[1].sum());
         let fo = (on_outer[0].sum(), on_outer[1].sum());
+        // The pocket contacts: few and scalar (a ball touches its pocket only now and then).
+        self.cage_derivatives(x, dx);
         self.ring_derivatives(x, p, &rings, fi, fo, dx)
     }
 

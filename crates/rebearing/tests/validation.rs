@@ -96,6 +96,11 @@ fn steady_ball_loads_match_the_quasi_static_distribution_and_balls_roll_at_ftf()
 /// Integrates the model with the net power as an extra state and returns
 /// (E(t) − E(0), ∫ net power dt, ∫ drive power dt).
 fn energy_balance(m: &BearingModel, t_end: f64) -> (f64, f64, f64) {
+    energy_balance_from(m, m.rolling_start().unwrap(), t_end)
+}
+
+/// As [`energy_balance`] from the state `x`.
+fn energy_balance_from(m: &BearingModel, mut x: Vec<f64>, t_end: f64) -> (f64, f64, f64) {
     let p = m.default_params();
     let n = m.n_states();
     let mut ode = FnOde::new(n + 2, |t, x: &[f64], dx: &mut [f64]| {
@@ -104,7 +109,6 @@ fn energy_balance(m: &BearingModel, t_end: f64) -> (f64, f64, f64) {
         dx[n] = flows.net_w();
         dx[n + 1] = flows.drive_w;
     });
-    let mut x = m.rolling_start().unwrap();
     let e0 = m.stored_energy(&x, &p).unwrap().total_j();
     x.extend_from_slice(&[0.0, 0.0]);
     let mut atol = m.absolute_tolerances(1e-2);
@@ -150,6 +154,30 @@ fn energy_balance_with_an_outer_race_fault_counts_the_fault_geometry_work() {
     );
     let m = BearingModel::new(g, c).unwrap();
     let (stored, net, drive) = energy_balance(&m, 0.004);
+    assert!(
+        (stored - net).abs() <= 1e-6 * drive.abs().max(stored.abs()),
+        "ΔE = {stored:e} J, ∫(P_in − P_loss) = {net:e} J, drive {drive:e} J"
+    );
+}
+
+#[test]
+fn energy_balance_with_a_cage_counts_its_rotation_pockets_and_their_damping() {
+    // Pockets without play and the cage turned ahead of the balls by 10⁻⁴ rad (2 µm at
+    // the pitch circle), so every pocket pushes from the start and keeps pushing.
+    let g = BearingGeometry::mb_er16k();
+    let mut c = BearingModelConfig::table_1(&g);
+    c.cage = Some(rebearing::Cage {
+        clearance_m: 0.0,
+        ..rebearing::Cage::pressed_steel(&g, c.contact_damping_s).unwrap()
+    });
+    let m = BearingModel::new(g, c).unwrap();
+    let mut x = m.rolling_start().unwrap();
+    let i = m.cage_index().unwrap();
+    x[i] += 1e-4;
+    let p = m.default_params();
+    let before = m.stored_energy(&x, &p).unwrap();
+    let (stored, net, drive) = energy_balance_from(&m, x, 0.004);
+    assert!(before.elastic_j > 0.0);
     assert!(
         (stored - net).abs() <= 1e-6 * drive.abs().max(stored.abs()),
         "ΔE = {stored:e} J, ∫(P_in − P_loss) = {net:e} J, drive {drive:e} J"
