@@ -43,6 +43,9 @@ pub fn fused_json(
         "decision": d.faults,
         "speed": {
             "given": pipeline.speed,
+            // The variable and speed when the given speed came from the file (the
+            // command line sets it; arrays have no file).
+            "stored_in_file": Value::Null,
             "shaft_hz_used": r.shaft_hz,
             "shaft_harmonics_estimate_hz": r.speed.estimated_hz,
             "shaft_harmonics_evidence_bits": r.speed.evidence_bits,

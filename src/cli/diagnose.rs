@@ -295,9 +295,10 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     }
     if args.json {
         let mut v = fused_json(&path_only, samples.len(), fs, &pipeline, &report);
-        v["speed"]["stored_in_file"] = speed_from_file
-            .map(|s| serde_json::json!({"variable": s.variable, "rpm": s.rpm}))
-            .into();
+        if let Some(s) = &speed_from_file {
+            v["speed"]["stored_in_file"] =
+                serde_json::json!({"variable": s.variable, "rpm": s.rpm});
+        }
         v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
         if let Some((healthy, c)) = &calibration {
             v["calibration"] = calibration_json(healthy, c);
