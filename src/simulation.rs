@@ -160,19 +160,19 @@ pub fn roughness_specs(
         .collect()
 }
 
-/// Whether `name` (`simulate --cage`, Python's `cage=`) asks for the pressed-steel cage
-/// (`pressed-steel`) or none (`none`), any case.
+/// Whether `name` (`simulate --cage`, Python's `cage=`) asks for the ideal cage (`ideal`,
+/// [`rebearing::Cage::ideal`]) or none (`none`), any case.
 ///
 /// # Errors
 ///
-/// For another name, `unknown cage 'NAME' (pressed-steel, none)`.
+/// For another name, `unknown cage 'NAME' (ideal, none)`.
 pub fn cage_named(name: &str) -> Result<bool, String> {
-    if name.eq_ignore_ascii_case("pressed-steel") {
+    if name.eq_ignore_ascii_case("ideal") {
         Ok(true)
     } else if name.eq_ignore_ascii_case("none") {
         Ok(false)
     } else {
-        Err(format!("unknown cage '{name}' (pressed-steel, none)"))
+        Err(format!("unknown cage '{name}' (ideal, none)"))
     }
 }
 
@@ -231,7 +231,7 @@ pub struct BearingScenario {
     /// shaft and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load
     /// on the bearing.
     pub shaft_mass_kg: f64,
-    /// A pressed-steel cage keeps the balls apart ([`rebearing::Cage::pressed_steel`],
+    /// An ideal cage keeps the balls apart ([`rebearing::Cage::ideal`],
     /// the default); `false` is the dissertation's cage-less model, whose balls drift
     /// until two meet after about a second ([`BearingError::BallsMeet`]).
     pub cage: bool,
@@ -349,10 +349,7 @@ impl BearingScenario {
         }
         config.inner_mass_kg += self.shaft_mass_kg;
         if self.cage {
-            config.cage = Some(rebearing::Cage::pressed_steel(
-                &g,
-                config.contact_damping_s,
-            )?);
+            config.cage = Some(rebearing::Cage::ideal(&g)?);
         }
         for f in &self.faults {
             if !f.location_deg.is_finite() {

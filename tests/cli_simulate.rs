@@ -126,7 +126,7 @@ fn bad_simulation_input_gives_one_line_and_exit_code_2() {
     assert_fails(&with(&["--solver", "euler"]), "unknown solver");
     assert_fails(
         &with(&["--cage", "brass"]),
-        "unknown cage 'brass' (pressed-steel, none)",
+        "unknown cage 'brass' (ideal, none)",
     );
     // Without a cage the 6203's balls meet within its first second: an error, not a record
     // of balls passing through each other (with the default cage the same run works:

@@ -91,7 +91,7 @@ def simulate_bearing(bearing: str = "mb-er16k", fault: Union[str, Sequence[str],
                      rough: Union[str, Sequence[str], None] = None, rough_rms_um: float = 1.0,
                      rough_correlation_mm: float = 0.3, rough_seed: int = 1,
                      clearance_mm: float = 0.0, shaft_mass_kg: float = 0.0,
-                     cage: str = "pressed-steel",
+                     cage: str = "ideal",
                      solver: str = "lawson-ssprk43", rtol: float = 1e-6,
                      atol_scale: float = 1.0) -> Dict[str, Any]: ...
 

@@ -32,7 +32,7 @@ fn names(v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vec<String>> {
 /// (default the dissertation's sizes) on the `inner`/`outer` race or a `ball`, optionally
 /// rough surfaces (`rough=`, with `rough_rms_um` and `rough_correlation_mm`), on the rig's
 /// machine structure (`structure="rig"`, or `"none"` for a rigid foundation), with
-/// accelerometer noise `noise_m_s2` (RMS, m/s²), with a pressed-steel cage keeping the
+/// accelerometer noise `noise_m_s2` (RMS, m/s²), with an ideal cage keeping the
 /// balls apart (`cage="none"`: the dissertation's cage-less model, which raises a
 /// ValueError when two balls meet, about a second into a run).
 ///
@@ -41,7 +41,7 @@ fn names(v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vec<String>> {
 /// (what `simulate` writes beside its output: geometry, fault frequencies, solver
 /// statistics, wall time, real-time factor). `fault=None` simulates a healthy bearing.
 #[pyfunction]
-#[pyo3(signature = (bearing = "mb-er16k", fault = None, *, width_mm = None, depth_mm = None, location_deg = 0.0, speed_hz = 35.0, load_n = 110.0, duration_s = 1.0, fs = 76800.0, settle_s = 0.05, structure = "rig", noise_m_s2 = DEFAULT_SENSOR_NOISE_M_S2, noise_seed = 1, rough = None, rough_rms_um = 1.0, rough_correlation_mm = 0.3, rough_seed = 1, clearance_mm = 0.0, shaft_mass_kg = 0.0, cage = "pressed-steel", solver = "lawson-ssprk43", rtol = 1e-6, atol_scale = 1.0))]
+#[pyo3(signature = (bearing = "mb-er16k", fault = None, *, width_mm = None, depth_mm = None, location_deg = 0.0, speed_hz = 35.0, load_n = 110.0, duration_s = 1.0, fs = 76800.0, settle_s = 0.05, structure = "rig", noise_m_s2 = DEFAULT_SENSOR_NOISE_M_S2, noise_seed = 1, rough = None, rough_rms_um = 1.0, rough_correlation_mm = 0.3, rough_seed = 1, clearance_mm = 0.0, shaft_mass_kg = 0.0, cage = "ideal", solver = "lawson-ssprk43", rtol = 1e-6, atol_scale = 1.0))]
 pub fn simulate_bearing<'py>(
     py: Python<'py>,
     bearing: &str,

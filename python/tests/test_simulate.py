@@ -57,12 +57,12 @@ def test_aliasing_warning():
 
 def test_the_cage_less_model_stops_where_two_balls_meet():
     # The SKF 6203's balls drift apart in the unloaded zone and meet within a second
-    # without the cage; with the default pressed-steel cage the same run works.
+    # without the cage; with the default ideal cage the same run works.
     kw = dict(bearing="skf-6203", speed_hz=29.95, duration_s=0.6, fs=2000.0, settle_s=0.0,
               structure="none")
     with pytest.raises(ValueError, match="meet at t = "):
         machdiag.simulate_bearing(cage="none", **kw)
     s = machdiag.simulate_bearing(**kw)
-    assert s["metadata"]["bodies"]["cage"]["pocket_clearance_m"] > 0
+    assert s["metadata"]["bodies"]["cage"]["pocket_stiffness_n_m"] > 0
     with pytest.raises(ValueError, match="unknown cage 'brass'"):
         machdiag.simulate_bearing(cage="brass", **kw)

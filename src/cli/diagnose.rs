@@ -171,7 +171,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
                 s,
                 fs,
                 ShaftSpeed::Nominal { hz: shaft, uncertainty: args.speed_uncertainty },
-                "built-in simulation: MB ER-16K with a 3 x 1 mm inner-race fault, 35 Hz, 110 N, on the rig structure, 76.8 kHz, 1 s (rebearing)".to_string(),
+                "built-in simulation: MB ER-16K with a 3 x 1 mm inner-race fault, 35 Hz, 110 N, ideal cage, on the rig structure, 76.8 kHz, 1 s (rebearing)".to_string(),
                 args.bearing.kinematics(Some(BearingKinematics::mb_er16k()))?,
             )
         }

@@ -57,10 +57,10 @@ pub struct SimulateArgs {
     /// and rotor (kg; 0 = the ring alone, as Table 1). Its weight adds to the load.
     #[arg(long, default_value_t = 0.0)]
     pub shaft_mass_kg: f64,
-    /// Cage: pressed-steel (keeps the balls apart; parameters from the geometry, see
+    /// Cage: ideal (holds each ball at its place, no play, no impacts; see
     /// docs/BEARING_MODEL.md) or none (the dissertation's model: the balls drift until two
     /// meet, after about a second, and the run stops there with an error)
-    #[arg(long, default_value = "pressed-steel")]
+    #[arg(long, default_value = "ideal")]
     pub cage: String,
     /// Recorded duration (s).
     #[arg(long, default_value_t = 1.0)]

@@ -8,7 +8,7 @@
 //! two neighbours meet. Without a cage or ball–ball contacts they then pass through each
 //! other, and the bearing's load distribution, and so its vibration, stop being physical.
 //! [`crate::simulate()`] refuses to go on from that moment ([`crate::BearingError::BallsMeet`])
-//! unless the model has a cage.
+//! unless the model has a cage; [`Cage::ideal`] is the one `machdiag simulate` gives it.
 //!
 //! Each pocket is a slot whose walls are parallel to the plane through the bearing's axis
 //! and the pocket's centre, `clearance_m` from the ball on either side when the ball is
@@ -24,8 +24,12 @@
 use crate::error::BearingError;
 use crate::geometry::BearingGeometry;
 
-/// Young's modulus of the cage's steel (Pa).
-const STEEL_YOUNG_PA: f64 = 2.08e11;
+/// Natural frequency of a ball on its pocket's wall in [`Cage::ideal`] (Hz): far below the
+/// Hertz contacts' (≈ 25 kHz), above the fault lines' region.
+pub const IDEAL_POCKET_HZ: f64 = 2000.0;
+
+/// Damping ratio of a ball on its pocket's wall in [`Cage::ideal`]: no ringing.
+pub const IDEAL_POCKET_DAMPING_RATIO: f64 = 0.7;
 
 /// The cage's parameters (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,27 +45,26 @@ pub struct Cage {
 }
 
 impl Cage {
-    /// A pressed-steel cage for `geometry`, its parameters from the geometry alone (none is
-    /// given by the dissertation): a steel band on the pitch circle 0.6 d wide and 0.1 d
-    /// thick (its mass, all at the pitch radius, gives the inertia); pockets with 2 % of
-    /// the ball diameter of play to either side; each bar between two pockets a beam of
-    /// that cross-section and of the length between the pockets, π D/Z − d, clamped at
-    /// both ends and loaded at its middle, k = 192 E I / L³; damping with the Hertz
-    /// contacts' time constant `contact_damping_s` (c = ζ_c k).
+    /// The ideal cage of `geometry`: each ball held at its place 2πk/Z behind the cage's
+    /// reference, as kinematic bearing models assume, and nothing else. Pockets without
+    /// play, each wall a spring and damper on which the ball has a natural frequency of
+    /// [`IDEAL_POCKET_HZ`] at [`IDEAL_POCKET_DAMPING_RATIO`] of critical damping; the
+    /// inertia of a pressed-steel band 0.6 d wide and 0.1 d thick on the pitch circle (its
+    /// mass at the pitch radius). It does not model cage impacts: a real cage has play,
+    /// and what its pockets' impacts add to the vibration depends on the play, the
+    /// lubrication and the cage's guidance, none of which the model has (a `Cage` with
+    /// `clearance_m` > 0 lets the balls strike their pockets; docs/BEARING_MODEL.md).
     ///
     /// # Errors
     ///
-    /// [`BearingError::InvalidGeometry`] when the balls leave no room for the cage's bars
-    /// (π D/Z ≤ d: a full-complement bearing has no cage).
-    pub fn pressed_steel(
-        geometry: &BearingGeometry,
-        contact_damping_s: f64,
-    ) -> Result<Self, BearingError> {
+    /// [`BearingError::InvalidGeometry`] when the balls leave no room for a cage between
+    /// them (neighbours touching, d = D sin(π/Z): a full-complement bearing).
+    pub fn ideal(geometry: &BearingGeometry) -> Result<Self, BearingError> {
         let d = geometry.ball_diameter_m();
         let pitch = geometry.pitch_diameter_m();
-        let z = geometry.balls() as f64;
-        let bar = std::f64::consts::PI * pitch / z - d;
-        if bar <= 0.0 {
+        if geometry.balls() > 1
+            && pitch * (std::f64::consts::PI / geometry.balls() as f64).sin() <= d
+        {
             return Err(BearingError::InvalidGeometry {
                 reason: format!(
                     "{} balls of {:.3} mm on a {:.3} mm pitch circle touch each other: \
@@ -72,16 +75,19 @@ impl Cage {
                 ),
             });
         }
-        let (width, thickness) = (0.6 * d, 0.1 * d);
-        let mass =
-            geometry.material().density_kg_m3 * std::f64::consts::PI * pitch * width * thickness;
-        let second_moment = width * thickness.powi(3) / 12.0;
-        let stiffness = 192.0 * STEEL_YOUNG_PA * second_moment / bar.powi(3);
+        let band_mass = geometry.material().density_kg_m3
+            * std::f64::consts::PI
+            * pitch
+            * (0.6 * d)
+            * (0.1 * d);
+        let ball = geometry.ball_mass_kg();
+        let omega = std::f64::consts::TAU * IDEAL_POCKET_HZ;
+        let stiffness = ball * omega * omega;
         Ok(Self {
-            inertia_kg_m2: mass * (0.5 * pitch).powi(2),
-            clearance_m: 0.02 * d,
+            inertia_kg_m2: band_mass * (0.5 * pitch).powi(2),
+            clearance_m: 0.0,
             stiffness_n_m: stiffness,
-            damping_n_s_m: contact_damping_s * stiffness,
+            damping_n_s_m: 2.0 * IDEAL_POCKET_DAMPING_RATIO * ball * omega,
         })
     }
 

@@ -504,9 +504,11 @@ impl<T: TractionLaw> BearingModel<T> {
         let ball_inertia = 0.4 * ball_mass * r * r;
         if let Some(cage) = &config.cage {
             cage.validate()?;
-            // The same check as the pressed-steel cage's: room for bars between the balls.
+            // As Cage::ideal: room for a cage between the balls.
             let z = geometry.balls() as f64;
-            if std::f64::consts::PI * geometry.pitch_diameter_m() / z <= geometry.ball_diameter_m()
+            if geometry.balls() > 1
+                && geometry.pitch_diameter_m() * (std::f64::consts::PI / z).sin()
+                    <= geometry.ball_diameter_m()
             {
                 return Err(BearingError::InvalidGeometry {
                     reason: format!(

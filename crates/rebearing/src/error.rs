@@ -94,7 +94,7 @@ pub enum BearingError {
     #[error(
         "balls {first} and {second} meet at t = {time_s:.3} s (centres {distance_mm:.3} mm \
          apart, ball diameter {diameter_mm:.3} mm): the model has no cage to keep them apart; \
-         give it one (BearingModelConfig::cage, `simulate --cage pressed-steel`) or simulate less"
+         give it one (BearingModelConfig::cage, `simulate --cage ideal`) or simulate less"
     )]
     BallsMeet {
         /// Time (s, from the start of the integration).

@@ -22,7 +22,11 @@ fn model(g: BearingGeometry, cage: Option<Cage>, shaft_hz: f64) -> Model {
 #[test]
 fn a_pocket_wall_pushes_its_ball_back_by_hookes_law() {
     let g = BearingGeometry::mb_er16k();
-    let cage = Cage::pressed_steel(&g, 1e-5).unwrap();
+    // With play, so that only the pushed ball touches its wall.
+    let cage = Cage {
+        clearance_m: 1e-4,
+        ..Cage::ideal(&g).unwrap()
+    };
     let with = model(g, Some(cage), 35.0);
     let without = model(g, None, 35.0);
     let p = with.default_params();
@@ -85,24 +89,22 @@ fn a_pocket_wall_pushes_its_ball_back_by_hookes_law() {
 }
 
 #[test]
-fn the_pressed_steel_cage_from_the_geometry() {
-    // SKF 6205: 9 balls of 7.94 mm on a 39.04 mm pitch circle. The band 0.6 d × 0.1 d
-    // round the pitch circle: ρπD·0.6d·0.1d; the bar between two pockets πD/9 − d long.
+fn the_ideal_cage_from_the_geometry() {
+    // SKF 6205: 9 balls of 7.94 mm on a 39.04 mm pitch circle. A ball of 2.03 g on its
+    // pocket's wall rings at 2 kHz with 0.7 of critical damping; the inertia is a steel
+    // band 0.6 d × 0.1 d round the pitch circle, its mass at the pitch radius.
     let g = BearingGeometry::skf_6205();
-    let c = Cage::pressed_steel(&g, 1e-5).unwrap();
+    let c = Cage::ideal(&g).unwrap();
     let (d, pitch) = (7.94e-3, 39.04e-3);
     let rho = g.material().density_kg_m3;
+    let ball = rho * std::f64::consts::PI / 6.0 * d * d * d;
     let mass = rho * std::f64::consts::PI * pitch * 0.6 * d * 0.1 * d;
     assert!((c.inertia_kg_m2 / (mass * pitch * pitch / 4.0) - 1.0).abs() < 1e-3);
-    let bar = std::f64::consts::PI * pitch / 9.0 - d;
-    let k = 192.0 * 2.08e11 * (0.6 * d * (0.1 * d).powi(3) / 12.0) / bar.powi(3);
-    assert!(
-        (c.stiffness_n_m / k - 1.0).abs() < 1e-3,
-        "{} vs {k}",
-        c.stiffness_n_m
-    );
-    assert!((c.clearance_m - 0.02 * d).abs() < 1e-9);
-    assert!((c.damping_n_s_m - 1e-5 * c.stiffness_n_m).abs() < 1e-9 * c.damping_n_s_m);
+    let f = (c.stiffness_n_m / ball).sqrt() / std::f64::consts::TAU;
+    assert!((f - 2000.0).abs() < 2.0, "{f} Hz");
+    let zeta = c.damping_n_s_m / (2.0 * (c.stiffness_n_m * ball).sqrt());
+    assert!((zeta - 0.7).abs() < 1e-3, "{zeta}");
+    assert_eq!(c.clearance_m, 0.0);
     // Bad parameters are typed errors.
     let bad = Cage {
         clearance_m: -1e-4,
@@ -162,7 +164,7 @@ fn the_cage_keeps_the_spacing_where_cage_less_balls_meet() {
             other.map(|s| s.stats)
         ),
     }
-    let cage = Cage::pressed_steel(&g, 1e-5).unwrap();
+    let cage = Cage::ideal(&g).unwrap();
     let caged = model(g, Some(cage), 29.95);
     let mut spacing = Spacing {
         model: &caged,
@@ -170,17 +172,18 @@ fn the_cage_keeps_the_spacing_where_cage_less_balls_meet() {
         widest: 0.0,
     };
     simulate(&caged, &options, &mut spacing).unwrap();
-    // Neighbours' centres are a chord 2ρ sin(π/Z) apart when centred in their pockets;
-    // each may stray by its play (plus the wall's small give) to either side.
+    // Neighbours' centres are a chord 2ρ sin(π/Z) apart when each sits at its place; the
+    // pockets have no play, and their walls give under the small forces that hold the
+    // balls (achieved 2026-12-20: −0.01…+1.2 µm, the balls' radial motion between the
+    // races included; asserted within 5 µm, where the cage-less balls come 6.7 mm closer).
     let rho = 0.25 * (g.inner_raceway_diameter_m() + g.outer_raceway_diameter_m());
     let chord = 2.0 * rho * (std::f64::consts::PI / g.balls() as f64).sin();
-    let play = 2.0 * cage.clearance_m * 1.25;
+    let play = 5e-6;
     assert!(
         spacing.closest > chord - play && spacing.widest < chord + play,
-        "neighbours {:.3}–{:.3} mm apart, centred {:.3} ± {:.3} mm",
-        spacing.closest * 1e3,
-        spacing.widest * 1e3,
-        chord * 1e3,
-        play * 1e3
+        "neighbours {:+.2}…{:+.2} µm from their even spacing, allowed ± {:.2} µm",
+        (spacing.closest - chord) * 1e6,
+        (spacing.widest - chord) * 1e6,
+        play * 1e6
     );
 }

@@ -168,7 +168,7 @@ fn energy_balance_with_a_cage_counts_its_rotation_pockets_and_their_damping() {
     let mut c = BearingModelConfig::table_1(&g);
     c.cage = Some(rebearing::Cage {
         clearance_m: 0.0,
-        ..rebearing::Cage::pressed_steel(&g, c.contact_damping_s).unwrap()
+        ..rebearing::Cage::ideal(&g).unwrap()
     });
     let m = BearingModel::new(g, c).unwrap();
     let mut x = m.rolling_start().unwrap();
