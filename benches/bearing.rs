@@ -5,7 +5,8 @@
 //! bearing with output at 76.8 kHz (the default Lawson SSPRK(4,3) at the default and at 3×
 //! the absolute tolerances, plain SSPRK(4,3) and DOPRI5 at the default ones). The right-hand
 //! sides are the generic model (`rhs`, what Jacobians and the bond graph use) and the
-//! vectorised one the integrators call (`rhs_lanes`).
+//! vectorised one the integrators call (`rhs_lanes`; `rhs_lanes_faulty_caged` with
+//! `machdiag simulate`'s default ideal cage).
 //! Run: `cargo bench --bench bearing`.
 
 use std::hint::black_box;
@@ -19,6 +20,11 @@ use machdiag::simulation::{BearingScenario, FaultSite, FaultSpec};
 use nalgebra::DMatrix;
 
 fn model(faulty: bool) -> BearingModel {
+    model_with_cage(faulty, false)
+}
+
+/// As [`model`], with `machdiag simulate`'s default ideal cage if `cage`.
+fn model_with_cage(faulty: bool, cage: bool) -> BearingModel {
     BearingScenario {
         faults: if faulty {
             vec![FaultSpec {
@@ -30,8 +36,8 @@ fn model(faulty: bool) -> BearingModel {
         } else {
             vec![]
         },
-        // The cage-less model of the dissertation (and of the SciPy peer).
-        cage: false,
+        // Without: the cage-less model of the dissertation (and of the SciPy peer).
+        cage,
         ..BearingScenario::default()
     }
     .model()
@@ -67,6 +73,22 @@ fn bench_contact_core(c: &mut Criterion) {
                 black_box(dx[0])
             })
         });
+        if faulty {
+            // The same state with simulate's default ideal cage (cage at the balls' orbit).
+            let caged = model_with_cage(true, true);
+            let mut xc = x.clone();
+            let orbit = caged.rolling_start().unwrap();
+            let i = caged.cage_index().unwrap();
+            xc.extend_from_slice(&orbit[i..i + 2]);
+            xc[i] += orbit[i + 1] * 0.001;
+            let mut dxc = vec![0.0; caged.n_states()];
+            g.bench_function("rhs_lanes_faulty_caged", |b| {
+                b.iter(|| {
+                    caged.rhs_f64(black_box(&xc), &p, &mut dxc);
+                    black_box(dxc[0])
+                })
+            });
+        }
         let n = m.n_states();
         let mut jac = DMatrix::zeros(n, n);
         let mut ev = JacobianEvaluator::new(&m, JacobianMethod::default()).unwrap();

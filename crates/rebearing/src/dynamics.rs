@@ -595,6 +595,12 @@ impl<T: TractionLaw> BearingModel<T> {
         5 + 6 * self.balls()
     }
 
+    /// (cos, sin) of each pocket's angle from the cage's reference, for the lane kernel.
+    #[inline]
+    pub(crate) fn pocket_turns(&self) -> &[(f64, f64)] {
+        &self.pocket_turns
+    }
+
     /// Index of the cage's angle (its speed follows), after the outer ring's four states;
     /// `None` without a cage.
     pub fn cage_index(&self) -> Option<usize> {

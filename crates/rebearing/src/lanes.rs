@@ -84,6 +84,12 @@ impl Lanes {
         }
     }
 
+    /// The larger of each lane and `v` (`f64::max`: a NaN lane gives `v`).
+    #[inline(always)]
+    pub fn max_splat(self, v: f64) -> Self {
+        self.map(|x| x.max(v))
+    }
+
     /// Square roots.
     #[inline(always)]
     pub fn sqrt(self) -> Self {

@@ -73,6 +73,17 @@ struct ChunkForces {
     /// Normal loads and deflections, inner and outer, for the outputs.
     loads: [Lanes; 2],
     deflections: [Lanes; 2],
+    /// The balls' torques on the cage through their pockets (zero without a cage).
+    cage_torque: Lanes,
+}
+
+/// What the pocket contacts need per right-hand side: the cage's parameters, the reference
+/// direction (cos θ_c, sin θ_c) and its speed.
+#[derive(Debug, Clone, Copy)]
+struct CageState {
+    cage: crate::cage::Cage,
+    turn: (f64, f64),
+    speed: f64,
 }
 
 /// One right-hand side as a [`pulp::WithSimd`] operation: pulp compiles `with_simd` for
@@ -158,6 +169,17 @@ impl<T: TractionLaw> BearingModel<T> {
         let rings = self.rings(x, p);
         let inner_speed_r = rings.inner_speed * c.ri;
         let z = self.balls();
+        let cage_index = self.cage_index();
+        let cage = self
+            .config()
+            .cage
+            .zip(cage_index)
+            .map(|(cage, c)| CageState {
+                cage,
+                turn: (x[c].cos(), x[c].sin()),
+                speed: x[c + 1],
+            });
+        let mut cage_torque = Lanes::default();
         let mut on_inner = [Lanes::default(); 2];
         let mut on_outer = [Lanes::default(); 2];
         let mut start = 0;
@@ -171,7 +193,10 @@ impl<T: TractionLaw> BearingModel<T> {
                     b[q].0[l] = state[q];
                 }
             }
-            let f = self.chunk_forces::<FMA>(c, &rings, inner_speed_r, start, count, &b);
+            let mut f = self.chunk_forces::<FMA>(c, &rings, inner_speed_r, start, count, &b);
+            if let Some(cage) = &cage {
+                self.pocket_forces::<FMA>(c, cage, start, count, &b, &mut f);
+            }
             for l in 0..count {
                 let k = BearingModel::<T>::ball_index(start + l);
                 let (out, state) = (&mut dx[k..k + 6], ball_slice(x, k));
@@ -192,13 +217,64 @@ impl<T: TractionLaw> BearingModel<T> {
                 on_inner[q] = on_inner[q] + used * f.on_inner[q];
                 on_outer[q] = on_outer[q] + used * f.on_outer[q];
             }
+            cage_torque = cage_torque + used * f.cage_torque;
             start += LANES;
         }
         let fi = (on_inner[0].sum(), on_inner[1].sum());
         let fo = (on_outer[0].sum(), on_outer[1].sum());
-        // The pocket contacts: few and scalar (a ball touches its pocket only now and then).
-        self.cage_derivatives(x, dx);
+        if let (Some(cage), Some(i)) = (&cage, cage_index) {
+            dx[i] = cage.speed;
+            dx[i + 1] = cage_torque.sum() / cage.cage.inertia_kg_m2;
+        }
         self.ring_derivatives(x, p, &rings, fi, fo, dx)
+    }
+
+    /// The pocket contacts of balls `start..start + count` (`crate::cage::pocket_contact` in
+    /// lanes): adds the walls' forces to the balls' accelerations in `f` and their torques
+    /// on the cage.
+    #[inline(always)]
+    fn pocket_forces<const FMA: bool>(
+        &self,
+        c: &Constants,
+        cage: &CageState,
+        start: usize,
+        count: usize,
+        b: &[Lanes; 6],
+        f: &mut ChunkForces,
+    ) {
+        let turns = self.pocket_turns();
+        let mut ck = Lanes::default();
+        let mut sk = Lanes::default();
+        for l in 0..LANES {
+            let (cos, sin) = turns[start + l.min(count - 1)];
+            ck.0[l] = cos;
+            sk.0[l] = sin;
+        }
+        let (c0, s0) = cage.turn;
+        // The pocket's direction u and normal u⊥ = (−u_y, u_x).
+        let ux = ck * c0 - sk * s0;
+        let uy = ck * s0 + sk * c0;
+        let [xb, yb, _, vxb, vyb, _] = *b;
+        let s = (-uy).fused::<FMA>(xb, ux * yb);
+        // Branch-free: the side by the sign bit (a ball exactly on the mid-plane gets the
+        // sign of its zero; its penetration is −clearance ≤ 0 either way), the spring on
+        // the positive part of the penetration, the damper only in contact.
+        let side = s.sign();
+        let penetration = s.abs() - cage.cage.clearance_m;
+        let zero = Lanes::splat(0.0);
+        let in_contact = penetration.select_greater(zero, Lanes::splat(1.0), zero);
+        let lever = ux.fused::<FMA>(xb, uy * yb);
+        let rate = ((-uy).fused::<FMA>(vxb, ux * vyb) - lever * cage.speed) * side;
+        let force = (penetration.max_splat(0.0) * cage.cage.stiffness_n_m)
+            .fused::<FMA>(
+                Lanes::splat(1.0),
+                in_contact * rate * cage.cage.damping_n_s_m,
+            )
+            .max_splat(0.0);
+        let push = force * side * -c.inv_mass;
+        f.accel[0] = f.accel[0] + push * -uy;
+        f.accel[1] = f.accel[1] + push * ux;
+        f.cage_torque = force * side * lever;
     }
 
     /// The contacts of balls `start..start + count` (states `b`: x, y, θ, ẋ, ẏ, θ̇ per lane),
@@ -293,6 +369,7 @@ impl<T: TractionLaw> BearingModel<T> {
             on_outer: [-fo.0, -fo.1],
             loads: [q_i, q_o],
             deflections: [delta_i, delta_o],
+            cage_torque: Lanes::default(),
         }
     }
 }
