@@ -236,31 +236,18 @@ fn the_speed_a_mat_file_stores_is_used_when_none_is_given() {
     );
     assert_eq!(v["samples"], 1000);
     let path = fixture("two_records_no_rpm.mat");
-    assert_fails(
-        &[
-            "diagnose",
-            &path,
-            "--fs",
-            "3000",
-            "--bearing",
-            "skf-6205",
-            "--rpm",
-            "1796",
-        ],
+    let fails = |extra: [&str; 2], needle: &str| {
+        let mut args = vec!["diagnose", &path, "--fs", "3000", "--bearing", "skf-6205"];
+        args.extend(extra);
+        assert_fails(&args, needle);
+    };
+    fails(
+        ["--rpm", "1796"],
         "holds several variables (X098_DE_time, X099_DE_time); choose one with --variable",
     );
     // The record of X098 stores no speed: the error says so and asks for one.
-    assert_fails(
-        &[
-            "diagnose",
-            &path,
-            "--fs",
-            "3000",
-            "--bearing",
-            "skf-6205",
-            "--variable",
-            "X098_DE_time",
-        ],
+    fails(
+        ["--variable", "X098_DE_time"],
         "two_records_no_rpm.mat stores no shaft speed; give it with --shaft-hz or --rpm",
     );
 }

@@ -98,17 +98,7 @@ impl Cage {
     ///
     /// [`BearingError::InvalidOperatingPoint`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), BearingError> {
-        let check = |name: &'static str, value: f64, zero_ok: bool| {
-            if value.is_finite() && (value > 0.0 || (zero_ok && value == 0.0)) {
-                Ok(())
-            } else {
-                Err(BearingError::InvalidOperatingPoint {
-                    name,
-                    value,
-                    range: if zero_ok { "[0, ∞)" } else { "(0, ∞)" },
-                })
-            }
-        };
+        let check = BearingError::check_positive;
         check("cage inertia (kg·m²)", self.inertia_kg_m2, false)?;
         check("cage pocket clearance (m)", self.clearance_m, true)?;
         check("cage pocket stiffness (N/m)", self.stiffness_n_m, false)?;

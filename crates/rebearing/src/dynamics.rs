@@ -448,17 +448,7 @@ impl<T: TractionLaw> BearingModel<T> {
         config: BearingModelConfig,
         traction: T,
     ) -> Result<Self, BearingError> {
-        let check = |name: &'static str, v: f64, allow_zero: bool| {
-            if v.is_finite() && (v > 0.0 || (allow_zero && v == 0.0)) {
-                Ok(())
-            } else {
-                Err(BearingError::InvalidOperatingPoint {
-                    name,
-                    value: v,
-                    range: if allow_zero { "[0, ∞)" } else { "(0, ∞)" },
-                })
-            }
-        };
+        let check = BearingError::check_positive;
         check("shaft speed (Hz)", config.shaft_hz, false)?;
         check("radial load (N)", config.radial_load_n, true)?;
         check("inner mass (kg)", config.inner_mass_kg, false)?;

@@ -2,6 +2,26 @@
 
 use thiserror::Error;
 
+impl BearingError {
+    /// `Ok` when `value` is finite and positive (or zero, if `zero_ok`), else
+    /// [`BearingError::InvalidOperatingPoint`] naming it.
+    pub(crate) fn check_positive(
+        name: &'static str,
+        value: f64,
+        zero_ok: bool,
+    ) -> Result<(), BearingError> {
+        if value.is_finite() && (value > 0.0 || (zero_ok && value == 0.0)) {
+            Ok(())
+        } else {
+            Err(BearingError::InvalidOperatingPoint {
+                name,
+                value,
+                range: if zero_ok { "[0, ∞)" } else { "(0, ∞)" },
+            })
+        }
+    }
+}
+
 /// Everything that can go wrong in rebearing, each variant carrying the offending value.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
