@@ -146,7 +146,10 @@ impl<T: TractionLaw + Clone + std::fmt::Debug + Send + Sync> Law for BearingLaw<
 impl<T: TractionLaw + Clone + std::fmt::Debug + Send + Sync> BearingModel<T> {
     /// The bearing's bond graph (fig. 11 for one ball, fig. 12 for Z). Sensors: the outer
     /// ring's inertial force (N: m_o × acceleration, vertical then horizontal) and its
-    /// displacement (m, vertical then horizontal).
+    /// displacement (m, vertical then horizontal). It is the dissertation's model: a cage
+    /// ([`crate::cage`], `BearingModelConfig::cage`) is not in it, so for a model with one
+    /// the graph is its cage-less counterpart (and [`BearingModel::to_bond_graph_state`]
+    /// drops the cage's two states).
     pub fn bond_graph(&self) -> BondGraph<BearingLaw<T>> {
         let model = Arc::new(self.clone());
         let cfg = self.config();
@@ -279,7 +282,8 @@ impl<T: TractionLaw + Clone + std::fmt::Debug + Send + Sync> BearingModel<T> {
 
 impl<T: TractionLaw> BearingModel<T> {
     /// The model's state (positions, velocities) as the bond graph's (momenta and
-    /// positions, in the order of [`BearingModel::bond_graph`]).
+    /// positions, in the order of [`BearingModel::bond_graph`]; a cage's angle and speed,
+    /// which the graph has not, are left out).
     ///
     /// # Errors
     ///
