@@ -25,6 +25,9 @@ use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2
 use rayon::prelude::*;
 use serde_json::json;
 
+/// A record's verdict and margin, or why it could not be simulated or diagnosed.
+type Outcome = Result<(Verdict, f64), String>;
+
 /// One simulated record.
 #[derive(Debug, Clone, Copy)]
 struct Case {
@@ -49,7 +52,7 @@ impl Case {
     }
 
     /// Simulates and diagnoses the record: (verdict, margin), or the error.
-    fn run(&self, duration_s: f64) -> Result<(Verdict, f64), String> {
+    fn run(&self, duration_s: f64) -> Outcome {
         let mut scenario = match self.fault {
             Some(site) => {
                 let (width_mm, depth_mm) = site.default_size_mm();
@@ -107,8 +110,7 @@ fn main() {
             }
         }
     }
-    let results: Vec<(Case, Result<(Verdict, f64), String>)> =
-        cases.par_iter().map(|c| (*c, c.run(duration))).collect();
+    let results: Vec<(Case, Outcome)> = cases.par_iter().map(|c| (*c, c.run(duration))).collect();
     let (mut right, mut missed, mut wrong) = (0, 0, 0);
     let mut rows = Vec::new();
     for (c, r) in &results {
