@@ -555,7 +555,18 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
             array.name()
         )));
     }
-    let samples: Vec<f64> = match array.data() {
+    let samples = real_values(array.data());
+    Ok(Recording {
+        samples,
+        sampling_hz: None,
+        stored_speed: stored_speed(&mat, array.name()),
+    })
+}
+
+/// The real parts of a numeric array, as f64.
+fn real_values(data: &matfile::NumericData) -> Vec<f64> {
+    use matfile::NumericData as N;
+    match data {
         N::Double { real, .. } => real.clone(),
         N::Single { real, .. } => real.iter().map(|&v| v as f64).collect(),
         N::Int8 { real, .. } => real.iter().map(|&v| v as f64).collect(),
@@ -566,29 +577,22 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
         N::UInt32 { real, .. } => real.iter().map(|&v| v as f64).collect(),
         N::Int64 { real, .. } => real.iter().map(|&v| v as f64).collect(),
         N::UInt64 { real, .. } => real.iter().map(|&v| v as f64).collect(),
-    };
-    Ok(Recording {
-        samples,
-        sampling_hz: None,
-        stored_speed: stored_speed(&mat, array.name()),
-    })
+    }
 }
 
 /// The shaft speed stored for the record of variable `name`, the CWRU files' convention: the
-/// record's prefix (`X105` of `X105_DE_time`) followed by `RPM`, a positive finite scalar.
+/// record's prefix (`X105` of `X105_DE_time`) followed by `RPM`, a positive finite scalar
+/// of any numeric class.
 fn stored_speed(mat: &matfile::MatFile, name: &str) -> Option<StoredSpeed> {
     let (prefix, _) = name.split_once('_')?;
     let variable = format!("{prefix}RPM");
     let array = mat.find_by_name(&variable)?;
-    use matfile::NumericData as N;
-    let rpm = match array.data() {
-        N::Double { real, .. } if real.len() == 1 => real[0],
-        N::Single { real, .. } if real.len() == 1 => f64::from(real[0]),
-        N::Int16 { real, .. } if real.len() == 1 => f64::from(real[0]),
-        N::UInt16 { real, .. } if real.len() == 1 => f64::from(real[0]),
-        N::Int32 { real, .. } if real.len() == 1 => f64::from(real[0]),
-        N::UInt32 { real, .. } if real.len() == 1 => f64::from(real[0]),
-        _ => return None,
+    // A scalar (checked before converting: a long variable of that name is no speed).
+    if array.size().iter().product::<usize>() != 1 {
+        return None;
+    }
+    let &[rpm] = real_values(array.data()).as_slice() else {
+        return None;
     };
     (rpm.is_finite() && rpm > 0.0).then_some(StoredSpeed { variable, rpm })
 }

@@ -60,6 +60,31 @@ impl Cage {
     /// [`BearingError::InvalidGeometry`] when the balls leave no room for a cage between
     /// them (neighbours touching, d = D sin(π/Z): a full-complement bearing).
     pub fn ideal(geometry: &BearingGeometry) -> Result<Self, BearingError> {
+        Self::check_room(geometry)?;
+        let d = geometry.ball_diameter_m();
+        let pitch = geometry.pitch_diameter_m();
+        let band_mass = geometry.material().density_kg_m3
+            * std::f64::consts::PI
+            * pitch
+            * (0.6 * d)
+            * (0.1 * d);
+        let ball = geometry.ball_mass_kg();
+        let omega = std::f64::consts::TAU * IDEAL_POCKET_HZ;
+        let stiffness = ball * omega * omega;
+        Ok(Self {
+            inertia_kg_m2: band_mass * (0.5 * pitch).powi(2),
+            clearance_m: 0.0,
+            stiffness_n_m: stiffness,
+            damping_n_s_m: 2.0 * IDEAL_POCKET_DAMPING_RATIO * ball * omega,
+        })
+    }
+
+    /// `Ok` when `geometry`'s neighbouring balls leave room for a cage between them.
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::InvalidGeometry`] for neighbours touching (d = D sin(π/Z)).
+    pub(crate) fn check_room(geometry: &BearingGeometry) -> Result<(), BearingError> {
         let d = geometry.ball_diameter_m();
         let pitch = geometry.pitch_diameter_m();
         if geometry.balls() > 1
@@ -75,20 +100,7 @@ impl Cage {
                 ),
             });
         }
-        let band_mass = geometry.material().density_kg_m3
-            * std::f64::consts::PI
-            * pitch
-            * (0.6 * d)
-            * (0.1 * d);
-        let ball = geometry.ball_mass_kg();
-        let omega = std::f64::consts::TAU * IDEAL_POCKET_HZ;
-        let stiffness = ball * omega * omega;
-        Ok(Self {
-            inertia_kg_m2: band_mass * (0.5 * pitch).powi(2),
-            clearance_m: 0.0,
-            stiffness_n_m: stiffness,
-            damping_n_s_m: 2.0 * IDEAL_POCKET_DAMPING_RATIO * ball * omega,
-        })
+        Ok(())
     }
 
     /// Checks that every parameter is finite and positive (the damping and the clearance

@@ -494,19 +494,7 @@ impl<T: TractionLaw> BearingModel<T> {
         let ball_inertia = 0.4 * ball_mass * r * r;
         if let Some(cage) = &config.cage {
             cage.validate()?;
-            // As Cage::ideal: room for a cage between the balls.
-            let z = geometry.balls() as f64;
-            if geometry.balls() > 1
-                && geometry.pitch_diameter_m() * (std::f64::consts::PI / z).sin()
-                    <= geometry.ball_diameter_m()
-            {
-                return Err(BearingError::InvalidGeometry {
-                    reason: format!(
-                        "{} balls touch each other on the pitch circle: no room for a cage",
-                        geometry.balls()
-                    ),
-                });
-            }
+            crate::cage::Cage::check_room(&geometry)?;
         }
         let pocket_turns = (0..geometry.balls())
             .map(|k| {
@@ -597,6 +585,28 @@ impl<T: TractionLaw> BearingModel<T> {
         self.config.cage.map(|_| self.outer_index() + 4)
     }
 
+    /// Calls `f(ball, contact)` for every ball of state `x` touching a wall of its pocket
+    /// ([`crate::cage::pocket_contact`]); nothing without a cage.
+    #[inline]
+    pub(crate) fn for_each_pocket_contact<S: Scalar>(
+        &self,
+        x: &[S],
+        mut f: impl FnMut(usize, &crate::cage::PocketContact<S>),
+    ) {
+        let (Some(cage), Some(c)) = (&self.config.cage, self.cage_index()) else {
+            return;
+        };
+        let (cos0, sin0) = (x[c].cos(), x[c].sin());
+        for (k, &(ck, sk)) in self.pocket_turns.iter().enumerate() {
+            let u = (cos0 * ck - sin0 * sk, sin0 * ck + cos0 * sk);
+            let b = Self::ball_index(k);
+            let (pos, vel) = ((x[b], x[b + 1]), (x[b + 3], x[b + 4]));
+            if let Some(p) = crate::cage::pocket_contact(cage, u, x[c + 1], pos, vel) {
+                f(k, &p);
+            }
+        }
+    }
+
     /// The pocket contacts' forces on the balls, added to their accelerations in `dx`, and
     /// the cage's derivatives ([`crate::cage`]). Nothing without a cage.
     #[inline]
@@ -604,23 +614,16 @@ impl<T: TractionLaw> BearingModel<T> {
         let (Some(cage), Some(c)) = (&self.config.cage, self.cage_index()) else {
             return;
         };
-        let (theta, speed) = (x[c], x[c + 1]);
-        let (cos0, sin0) = (theta.cos(), theta.sin());
         let mut torque = S::zero();
-        for (k, &(ck, sk)) in self.pocket_turns.iter().enumerate() {
-            let u = (cos0 * ck - sin0 * sk, sin0 * ck + cos0 * sk);
+        self.for_each_pocket_contact(x, |k, p| {
+            // The wall pushes the ball back along ∓u⊥; the ball turns the cage.
             let b = Self::ball_index(k);
-            if let Some(p) =
-                crate::cage::pocket_contact(cage, u, speed, (x[b], x[b + 1]), (x[b + 3], x[b + 4]))
-            {
-                // The wall pushes the ball back along ∓u⊥; the ball turns the cage.
-                let push = p.force * (-p.side / self.ball_mass);
-                dx[b + 3] += push * p.normal.0;
-                dx[b + 4] += push * p.normal.1;
-                torque += p.force * p.side * p.lever;
-            }
-        }
-        dx[c] = speed;
+            let push = p.force * (-p.side / self.ball_mass);
+            dx[b + 3] += push * p.normal.0;
+            dx[b + 4] += push * p.normal.1;
+            torque += p.force * p.side * p.lever;
+        });
+        dx[c] = x[c + 1];
         dx[c + 1] = torque / cage.inertia_kg_m2;
     }
 

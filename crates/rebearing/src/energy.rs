@@ -108,9 +108,11 @@ impl<T: TractionLaw> BearingModel<T> {
                 }
             }
         }
-        self.for_each_pocket_contact(x, |_, contact, cage| {
-            e.elastic_j += 0.5 * cage.stiffness_n_m * contact.penetration * contact.penetration;
-        });
+        if let Some(cage) = &cfg.cage {
+            self.for_each_pocket_contact(x, |_, contact| {
+                e.elastic_j += 0.5 * cage.stiffness_n_m * contact.penetration * contact.penetration;
+            });
+        }
         if let (Some(cage), Some(c)) = (&cfg.cage, self.cage_index()) {
             e.kinetic_j += 0.5 * cage.inertia_kg_m2 * x[c + 1] * x[c + 1];
         }
@@ -178,36 +180,13 @@ impl<T: TractionLaw> BearingModel<T> {
             flows.slip_w += c.traction_inner * c.slip_inner + c.traction_outer * c.slip_outer;
             flows.drive_w -= wi * ri * c.traction_inner;
         }
-        self.for_each_pocket_contact(x, |_, contact, cage| {
-            let elastic = cage.stiffness_n_m * contact.penetration;
-            flows.cage_damping_w += (contact.force - elastic) * contact.rate;
-        });
-        Ok(flows)
-    }
-
-    /// Calls `f(ball, contact, cage)` for every ball touching a wall of its pocket.
-    fn for_each_pocket_contact(
-        &self,
-        x: &[f64],
-        mut f: impl FnMut(usize, &crate::cage::PocketContact<f64>, &crate::cage::Cage),
-    ) {
-        let (Some(cage), Some(c)) = (&self.config().cage, self.cage_index()) else {
-            return;
-        };
-        let z = self.balls() as f64;
-        for k in 0..self.balls() {
-            let a = x[c] + std::f64::consts::TAU * k as f64 / z;
-            let b = Self::ball_index(k);
-            if let Some(contact) = crate::cage::pocket_contact(
-                cage,
-                (a.cos(), a.sin()),
-                x[c + 1],
-                (x[b], x[b + 1]),
-                (x[b + 3], x[b + 4]),
-            ) {
-                f(k, &contact, cage);
-            }
+        if let Some(cage) = &cfg.cage {
+            self.for_each_pocket_contact(x, |_, contact| {
+                let elastic = cage.stiffness_n_m * contact.penetration;
+                flows.cage_damping_w += (contact.force - elastic) * contact.rate;
+            });
         }
+        Ok(flows)
     }
 
     fn shaft_rad_s_of(&self, p: &[f64]) -> f64 {
