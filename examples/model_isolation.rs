@@ -12,7 +12,7 @@
 //! is the error to find: the program lists every record, counts them, and exits with
 //! status 1 on a misnamed or falsely flagged record.
 //!
-//! Writes `model_isolation.json`.
+//! Writes `model_isolation.svg` (each record's margin, by bearing and fault) and `.json`.
 //!
 //! `cargo run --release --example model_isolation [-- --out DIR --quick]` (`--quick`: the
 //! SKF 6203 at 30 Hz and 300 N, 0.5 s: four records).
@@ -21,6 +21,7 @@ use machdiag::bearing::MachineStructure;
 use machdiag::example_support::{print_table, ExampleOptions};
 use machdiag::featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 use machdiag::featureplot::{BearingKinematics, Verdict};
+use machdiag::plot::{BarPlot, Panel};
 use machdiag::simulation::{BearingScenario, FaultSite, DEFAULT_SENSOR_NOISE_M_S2};
 use rayon::prelude::*;
 use serde_json::json;
@@ -142,6 +143,42 @@ fn main() {
         "{} records of {duration} s: {right} right, {missed} faults missed, {wrong} misnamed or falsely flagged",
         results.len()
     );
+    // The margin of the expected verdict per record (negative: missed or misnamed), one
+    // cluster per bearing, operating point and fault.
+    let categories: Vec<String> = results
+        .iter()
+        .map(|(c, _)| {
+            format!(
+                "{} {} Hz {} N {}",
+                c.bearing,
+                c.shaft_hz,
+                c.load_n,
+                c.fault_name()
+            )
+        })
+        .collect();
+    let margins: Vec<f64> = results
+        .iter()
+        .map(|(c, r)| match r {
+            Ok((v, m)) if *v == c.expected() => *m,
+            Ok((_, m)) => -m,
+            Err(_) => 0.0,
+        })
+        .collect();
+    let svg = opts.write_figure(
+        "model_isolation.svg",
+        &[Panel::Bars(BarPlot {
+            title: format!(
+                "fused verdicts on the dynamic model's records ({} of {duration} s): right {right}, missed {missed}, wrong {wrong}",
+                results.len()
+            ),
+            y_label: "margin of the right verdict".into(),
+            categories,
+            groups: vec![("margin".into(), margins)],
+        })],
+        1,
+        (1800, 500),
+    );
     let path = opts.write_json(
         "model_isolation.json",
         &json!({"duration_s": duration, "fs_hz": 25_600.0, "records": results.len(),
@@ -152,7 +189,7 @@ fn main() {
                 "margin": r.as_ref().ok().map(|(_, m)| *m),
                 "error": r.as_ref().err()})).collect::<Vec<_>>()}),
     );
-    println!("wrote {}", path.display());
+    println!("wrote {} and {}", svg.display(), path.display());
     if wrong > 0 {
         std::process::exit(1);
     }
