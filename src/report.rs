@@ -47,6 +47,8 @@ pub fn fused_json(
             // command line sets it; arrays have no file).
             "stored_in_file": Value::Null,
             "shaft_hz_used": r.shaft_hz,
+            // The shaft frequencies the fault lines were searched for (before the slip).
+            "searched_hz": [r.shaft_range_hz.0, r.shaft_range_hz.1],
             "shaft_harmonics_estimate_hz": r.speed.estimated_hz,
             "shaft_harmonics_evidence_bits": r.speed.evidence_bits,
             "shaft_harmonics_confident": r.speed.confident,

@@ -18,7 +18,7 @@
 //! which the benchmark study also reports for these files), and the fan-end channels
 //! without a baseline.
 //! * the fused diagnosis (`diagnose`'s default): every record its independent Python peer
-//!   names right;
+//!   names right, with the stored rpm and with only 1000–2000 rpm known (tacholess);
 //! * the textbook squared-envelope comparator (`featureplot::methods::textbook`): the
 //!   verdicts of its NumPy peer on all 38 records, at full length and with 0.1 s.
 //!
@@ -127,6 +127,22 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
         .run(&x, fs)
         .unwrap();
         assert_eq!(got.verdict(), want, "{name}: {:?}", got.decision);
+        // Tacholess, only 1000-2000 rpm known: the same verdict.
+        let tacholess = BearingDiagnosis::new(
+            BearingKinematics::skf_6205(),
+            ShaftSpeed::Range {
+                low_hz: 1000.0 / 60.0,
+                high_hz: 2000.0 / 60.0,
+            },
+        )
+        .run(&x, fs)
+        .unwrap();
+        assert_eq!(
+            tacholess.verdict(),
+            want,
+            "{name}, 1000-2000 rpm: {:?}",
+            tacholess.decision
+        );
     }
 }
 

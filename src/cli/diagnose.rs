@@ -419,9 +419,20 @@ fn print_fused(
     let f = &r.fault_frequencies;
     let k = &pipeline.kinematics;
     say!("source:   {source}");
-    let (lo, hi) = pipeline.speed.range_hz();
+    let (lo, hi) = r.shaft_range_hz;
+    let tacholess = match pipeline.speed {
+        ShaftSpeed::Range { low_hz, high_hz } if r.shaft_range_hz != (low_hz, high_hz) => {
+            format!(
+                " (of {:.2}-{:.2} rpm given: around {:.2} rpm from the shaft harmonics)",
+                low_hz * 60.0,
+                high_hz * 60.0,
+                r.speed.estimated_hz * 60.0
+            )
+        }
+        _ => String::new(),
+    };
     say!(
-        "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched",
+        "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched{tacholess}",
         samples.len(),
         fs,
         samples.len() as f64 / fs,

@@ -5,10 +5,24 @@
 //! (unbalance, misalignment, looseness) are in almost every machine's spectrum; the speed
 //! whose comb of harmonics 1..K carries the most evidence, measured as in
 //! [`crate::methods::envelope`] (bits against a local median floor) on the Hann-windowed
-//! amplitude spectrum of the signal, is the estimate. It is called confident when its
-//! evidence, less the look-elsewhere cost of the candidates tried, reaches
-//! [`SPEED_CONFIDENCE_BITS`]; a caller decides what to do with it ([`crate::pipeline`]
-//! reports it and searches the fault lines over the whole given range).
+//! amplitude spectrum of the signal, is the estimate.
+//!
+//! What identifies the shaft is the comb's *regularity*, many harmonics present, not the
+//! strength of a few lines: each harmonic adds at most [`SPEED_LINE_CAP_BITS`]. Without
+//! that cap one strong non-shaft line decides: the CWRU recordings carry lines of
+//! thousands of bits at 5.41 f_r ± f_r and near 120 Hz (electrical), and the uncapped comb
+//! locked on 23.9, 26.9 or 47.9 Hz instead of 29.9 Hz whenever the range allowed it, and
+//! 1.1 % low within 1700–1850 rpm (`cargo run --release --example speed_estimation`). A
+//! comb must also have its first harmonic (every rotor's residual unbalance puts a line at
+//! 1 × f_r), and the octave is checked: a comb at f/2 or f/3 with its own first harmonic
+//! and lines between f's harmonics is the shaft, f its multiple (on a four-pole motor at
+//! 60 Hz the shaft turns just below 30 Hz, and the mains harmonics k · 60 Hz form a
+//! complete comb at 2 f_r in a short record).
+//!
+//! The estimate is called confident when its evidence, less the look-elsewhere cost of the
+//! candidates tried, reaches [`SPEED_CONFIDENCE_BITS`] (at least four harmonics at the
+//! cap); a caller decides what to do with it ([`crate::pipeline`] reports it, and with
+//! only a speed range given searches the fault lines around a confident estimate).
 
 use rustfft::num_complex::Complex64;
 
@@ -16,9 +30,15 @@ use crate::error::FeatureError;
 use crate::methods::envelope::{running_median, EnvelopeSpectrum, FLOOR_HALF_WIDTH};
 
 /// Evidence (bits) a shaft-harmonic comb needs to be called confident:
-/// 10 bits of surprise per harmonic for the first four harmonics (a random comb reaches it
-/// with probability below 2⁻⁴⁰ once the look-elsewhere cost is paid).
+/// [`SPEED_LINE_CAP_BITS`] for each of four harmonics (a random comb reaches it with
+/// probability below 2⁻⁴⁰ once the look-elsewhere cost is paid).
 pub const SPEED_CONFIDENCE_BITS: f64 = 40.0;
+
+/// The most evidence one harmonic adds to a speed candidate (bits): a line this clear
+/// (a chance of 2⁻¹⁰ in its window under noise) is present; a stronger one is no more
+/// present, and letting it count more hands the estimate to whichever candidate's comb
+/// meets the strongest non-shaft lines.
+pub const SPEED_LINE_CAP_BITS: f64 = 10.0;
 
 /// Shaft harmonics in the comb.
 pub const SPEED_HARMONICS: usize = 8;
@@ -97,25 +117,105 @@ pub fn refine_shaft_speed_with(
         floor,
     };
     // The Hann window's main lobe is two bins wide: windows of ±1 bin around each harmonic.
+    let comb = |f: f64| {
+        let mut c = Comb {
+            hz: f,
+            capped: vec![0.0; harmonics],
+            raw: 0.0,
+        };
+        for k in 1..=harmonics {
+            let bits = spectrum
+                .measure(k as f64 * f, resolution, &[])
+                .map_or(0.0, |m| m.bits.max(0.0));
+            c.capped[k - 1] = bits.min(SPEED_LINE_CAP_BITS);
+            c.raw += bits;
+        }
+        c
+    };
     let step = 0.5 * resolution / harmonics as f64;
-    let count = ((high_hz - low_hz) / step).ceil() as usize + 1;
-    let mut best = (low_hz, f64::NEG_INFINITY);
-    for i in 0..count {
-        let f = (low_hz + i as f64 * step).min(high_hz);
-        let s: f64 = (1..=harmonics)
-            .filter_map(|k| spectrum.measure(k as f64 * f, resolution, &[]))
-            .map(|m| m.bits.max(0.0))
-            .sum();
-        if s > best.1 {
-            best = (f, s);
+    // The best comb over the grid from `lo` to `hi`: the middle of the first run of
+    // candidates with the best key (near the true speed every harmonic's window holds the
+    // same line, over a plateau 2 bins / K wide).
+    let scan = |lo: f64, hi: f64| {
+        let count = ((hi - lo) / step).ceil() as usize + 1;
+        let combs: Vec<Comb> = (0..count)
+            .map(|i| comb((lo + i as f64 * step).min(hi)))
+            .collect();
+        let top = combs.iter().map(Comb::key).fold(
+            (false, f64::NEG_INFINITY, f64::NEG_INFINITY),
+            |a, b| {
+                if b > a {
+                    b
+                } else {
+                    a
+                }
+            },
+        );
+        let first = combs.iter().position(|c| c.key() == top).unwrap_or(0);
+        let run = combs[first..]
+            .iter()
+            .take_while(|c| c.key() == top)
+            .count()
+            .max(1);
+        let mid = combs[first].hz + 0.5 * (run - 1) as f64 * step;
+        comb(mid.min(hi))
+    };
+    let mut best = scan(low_hz, high_hz);
+    // The octave: f/m is the shaft, f its m-th harmonic, when the comb of f/m has its own
+    // first harmonic and, on average, half the cap on the harmonics it does not share
+    // with f (the lines between f's harmonics); f/m is then as precise as the comb of f,
+    // m times finer than the grid, and the grid about it is searched again.
+    while best.has_first() {
+        let lower = [2usize, 3].into_iter().find_map(|m| {
+            let c = comb(best.hz / m as f64);
+            let between: Vec<f64> = (1..=harmonics)
+                .filter(|k| k % m != 0)
+                .map(|k| c.capped[k - 1])
+                .collect();
+            let mean = between.iter().sum::<f64>() / between.len() as f64;
+            (c.hz >= low_hz && c.has_first() && mean >= 0.5 * SPEED_LINE_CAP_BITS).then_some((m, c))
+        });
+        let Some((m, c)) = lower else { break };
+        let half = m as f64 * step;
+        best = scan((c.hz - half).max(low_hz), (c.hz + half).min(high_hz));
+        if !best.has_first() {
+            best = c;
         }
     }
     let independent = ((high_hz - low_hz) / (resolution / harmonics as f64)).max(1.0);
-    let evidence = (best.1 - independent.log2()).max(0.0);
+    let evidence = (best.capped_sum() - independent.log2()).max(0.0);
     Ok(SpeedEstimate {
         range_hz: (low_hz, high_hz),
-        estimated_hz: best.0,
+        estimated_hz: best.hz,
         evidence_bits: evidence,
-        confident: evidence >= SPEED_CONFIDENCE_BITS,
+        confident: best.has_first() && evidence >= SPEED_CONFIDENCE_BITS,
     })
+}
+
+/// One speed candidate's comb of shaft harmonics.
+struct Comb {
+    /// The candidate (Hz).
+    hz: f64,
+    /// Each harmonic's evidence (bits), capped at [`SPEED_LINE_CAP_BITS`].
+    capped: Vec<f64>,
+    /// The harmonics' evidence uncapped: the tie-break within the plateau of candidates
+    /// whose harmonics all reach the cap (the strongest lines locate the speed best).
+    raw: f64,
+}
+
+impl Comb {
+    /// Whether the first harmonic is a line (every rotor's residual unbalance puts one at
+    /// 1 × f_r).
+    fn has_first(&self) -> bool {
+        self.capped[0] >= SPEED_LINE_CAP_BITS
+    }
+
+    fn capped_sum(&self) -> f64 {
+        self.capped.iter().sum()
+    }
+
+    /// The order of candidates: a first harmonic, then the capped evidence, then the raw.
+    fn key(&self) -> (bool, f64, f64) {
+        (self.has_first(), self.capped_sum(), self.raw)
+    }
 }

@@ -4,10 +4,11 @@
 //!    clipping and a sensor with a few quantisation levels only are warned of
 //!    ([`checks`]).
 //! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is estimated from the shaft
-//!    harmonics and reported. The fault lines are searched over the whole given speed range
-//!    widened by the rolling elements' slip (the fault-line comb over a fine speed grid), not
-//!    around that estimate: shaft harmonics can be masked or mimicked by electrical lines
-//!    near them (on CWRU records the estimate locked 1.3 % low).
+//!    harmonics and reported. With a nominal speed the fault lines are searched over its
+//!    uncertainty widened by the rolling elements' slip (the fault-line comb over a fine
+//!    speed grid), not around that estimate: shaft harmonics can be masked or mimicked by
+//!    electrical lines near them. With only a range (tacholess), around a confident
+//!    estimate ± 2 % ([`BearingDiagnosis::searched_shaft`]), else over the whole range.
 //! 3. *Prewhitening*: the cepstrum prewhitened signal, X(f)/|X(f)| (Borghesani et al.,
 //!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
 //!    and equalises resonances, leaving the impulsive part.
@@ -174,6 +175,10 @@ pub struct DiagnosisReport {
     pub speed: SpeedEstimate,
     /// The shaft frequency the fault frequencies are centred on (Hz).
     pub shaft_hz: f64,
+    /// The shaft frequencies the fault lines were searched for (Hz, before the slip): the
+    /// given range, or with only a range given and a confident estimate from the shaft
+    /// harmonics, that estimate ± [`SPEED_UNCERTAINTY`] within the range.
+    pub shaft_range_hz: (f64, f64),
     /// Fault frequencies at that speed.
     pub fault_frequencies: FaultFrequencies,
     /// Each fault's search: the range of fundamentals its combs tried (Hz; the speed range
@@ -237,6 +242,29 @@ impl BearingDiagnosis {
         let sd = var.sqrt();
         (sd <= 1e-9 * mean.abs().max(f64::MIN_POSITIVE) || sd == 0.0)
             .then_some(NoSignal { std_dev: sd, mean })
+    }
+    /// The shaft frequency the fault frequencies are centred on and the range of shaft
+    /// frequencies their lines are searched for (Hz). A nominal speed: itself and its
+    /// uncertainty (the shaft harmonics can sit near electrical lines, and a fault comb over
+    /// the whole range finds the speed its lines show). Only a range: a confident
+    /// shaft-harmonic estimate ± [`SPEED_UNCERTAINTY`] within it, else the whole range about
+    /// its centre. A fault comb free to choose its speed over a wide range meets the
+    /// machine's other periodic modulations (on the CWRU rig the ball comb over 1000–2000 rpm
+    /// met the 120 Hz electrical lines and called the healthy recording a ball fault), and
+    /// every fault of one bearing turns with the same shaft.
+    pub fn searched_shaft(&self, estimate: &SpeedEstimate) -> (f64, (f64, f64)) {
+        let (lo, hi) = self.speed.range_hz();
+        match self.speed {
+            ShaftSpeed::Range { .. } if estimate.confident => {
+                let f = estimate.estimated_hz;
+                let range = (
+                    (f * (1.0 - SPEED_UNCERTAINTY)).max(lo),
+                    (f * (1.0 + SPEED_UNCERTAINTY)).min(hi),
+                );
+                (f, range)
+            }
+            _ => (self.speed.center_hz(), (lo, hi)),
+        }
     }
 
     fn searches(&self, shaft: (f64, f64), f: &FaultFrequencies) -> Vec<CombSearch> {
@@ -323,9 +351,7 @@ impl BearingDiagnosis {
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
         let speed = refine_shaft_speed_with(planner, signal, fs, lo, hi.min(0.999 * nyquist))?;
-        // The shaft-harmonic estimate is reported only (see the module documentation).
-        let shaft = self.speed.center_hz();
-        let shaft_range = (lo, hi);
+        let (shaft, shaft_range) = self.searched_shaft(&speed);
         let freqs = self.kinematics.fault_frequencies(shaft)?;
         let searches = self.searches(shaft_range, &freqs);
         let f_max = searches
@@ -456,6 +482,7 @@ impl BearingDiagnosis {
         Ok(DiagnosisReport {
             speed,
             shaft_hz: shaft,
+            shaft_range_hz: shaft_range,
             fault_frequencies: freqs,
             searches,
             kurtogram: kgram.as_ref().map(|k| k.0.clone()),
