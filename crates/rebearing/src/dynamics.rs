@@ -970,7 +970,23 @@ impl<T: TractionLaw> BearingModel<T> {
     /// The force the outer ring exerts on its seat through the housing spring and damper
     /// (vertical, horizontal) (N; up and towards +x positive): k x_o + c ẋ_o, the static
     /// load included.
-    pub fn housing_force(&self, x: &[f64]) -> (f64, f64) {
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::StateLength`] unless `x` has the model's number of states.
+    pub fn housing_force(&self, x: &[f64]) -> Result<(f64, f64), BearingError> {
+        let expected = self.n_states();
+        if x.len() != expected {
+            return Err(BearingError::StateLength {
+                expected,
+                found: x.len(),
+            });
+        }
+        Ok(self.seat_force_of(x))
+    }
+
+    /// [`Self::housing_force`] of a state the integrator hands (of the model's length).
+    pub(crate) fn seat_force_of(&self, x: &[f64]) -> (f64, f64) {
         let o = self.outer_index();
         seat_force(&self.config, &x[o..o + 4])
     }

@@ -169,7 +169,22 @@ impl QuasiStaticBearing {
 
     /// The force the outer ring exerts on its seat (vertical, horizontal) (N), as
     /// [`BearingModel::housing_force`].
-    pub fn housing_force(&self, x: &[f64]) -> (f64, f64) {
+    ///
+    /// # Errors
+    ///
+    /// [`BearingError::StateLength`] unless `x` has the model's eight states.
+    pub fn housing_force(&self, x: &[f64]) -> Result<(f64, f64), BearingError> {
+        if x.len() != self.n_states() {
+            return Err(BearingError::StateLength {
+                expected: self.n_states(),
+                found: x.len(),
+            });
+        }
+        Ok(self.seat_force_of(x))
+    }
+
+    /// [`Self::housing_force`] of a state the integrator hands (of the model's length).
+    pub(crate) fn seat_force_of(&self, x: &[f64]) -> (f64, f64) {
         crate::dynamics::seat_force(&self.config, &x[OUTER_INDEX..OUTER_INDEX + 4])
     }
 

@@ -430,7 +430,7 @@ fn multibody_run<T: TractionLaw, O: Observer>(
     let p = model.default_params();
     let atol = model.absolute_tolerances(options.atol_scale);
     let mut x = model.rolling_start()?;
-    let housing = |x: &[f64]| model.housing_force(x);
+    let housing = |x: &[f64]| model.seat_force_of(x);
     // The samples' outputs by the vectorised evaluation, like the right-hand side (the
     // recorder hands the model's own state and output lengths).
     let mut evaluate = |_t: f64, x: &[f64], y: &mut [f64]| {
@@ -524,7 +524,7 @@ fn quasi_static_run<O: Observer>(
     let p = model.default_params();
     let atol = model.absolute_tolerances(options.atol_scale);
     let mut x = model.rolling_start()?;
-    let housing = |x: &[f64]| model.housing_force(x);
+    let housing = |x: &[f64]| model.seat_force_of(x);
     let mut evaluate = |t: f64, x: &[f64], y: &mut [f64]| model.output(t, x, &p, y);
     let mut rec = span.recorder(
         options,

@@ -202,4 +202,13 @@ fn energy_and_outputs_refuse_vectors_of_the_wrong_length() {
     wrong(m.output_f64(&x, &p, &mut y));
     let mut y = vec![0.0; 4 + 4 * 9];
     assert!(m.output_f64(&x, &p, &mut y).is_ok());
+    // The seat force, of both models.
+    wrong(m.housing_force(short).map(|_| ()));
+    wrong(m.housing_force(&[]).map(|_| ()));
+    assert!(m.housing_force(&x).is_ok());
+    let q = rebearing::quasi_static::QuasiStaticBearing::of(&m);
+    let xq = q.rolling_start().unwrap();
+    wrong(q.housing_force(&xq[..7]).map(|_| ()));
+    wrong(q.housing_force(&x).map(|_| ()));
+    assert!(q.housing_force(&xq).is_ok());
 }
