@@ -12,12 +12,13 @@
 //! that cap one strong non-shaft line decides: the CWRU recordings carry lines of
 //! thousands of bits at 5.41 f_r ± f_r and near 120 Hz (electrical), and the uncapped comb
 //! locked on 23.9, 26.9 or 47.9 Hz instead of 29.9 Hz whenever the range allowed it, and
-//! 1.1 % low within 1700–1850 rpm (`cargo run --release --example speed_estimation`). A
-//! comb must also have its first harmonic (every rotor's residual unbalance puts a line at
-//! 1 × f_r), and the octave is checked: a comb at f/2 or f/3 with its own first harmonic
-//! and lines between f's harmonics is the shaft, f its multiple (on a four-pole motor at
-//! 60 Hz the shaft turns just below 30 Hz, and the mains harmonics k · 60 Hz form a
-//! complete comb at 2 f_r in a short record).
+//! 1.1 % low within 1700–1850 rpm (docs/REPRODUCTION.md, `cwru_tacholess`). A comb must
+//! also have its first harmonic (every rotor's residual unbalance puts a line at 1 × f_r);
+//! among combs whose harmonics all reach the cap the one with the stronger first harmonic
+//! wins; and the octave is checked: the best comb within 1 % of f/2 or f/3, with its own
+//! first harmonic and lines between f's harmonics, is the shaft, f its multiple (on a
+//! four-pole motor at 60 Hz the shaft turns just below 30 Hz, beside the mains harmonics
+//! k · 60 Hz).
 //!
 //! The estimate is called confident when its evidence, less the look-elsewhere cost of the
 //! candidates tried, reaches [`SPEED_CONFIDENCE_BITS`] (at least four harmonics at the
@@ -121,14 +122,16 @@ pub fn refine_shaft_speed_with(
         let mut c = Comb {
             hz: f,
             capped: vec![0.0; harmonics],
-            raw: 0.0,
+            first_raw: 0.0,
         };
         for k in 1..=harmonics {
             let bits = spectrum
                 .measure(k as f64 * f, resolution, &[])
                 .map_or(0.0, |m| m.bits.max(0.0));
             c.capped[k - 1] = bits.min(SPEED_LINE_CAP_BITS);
-            c.raw += bits;
+            if k == 1 {
+                c.first_raw = bits;
+            }
         }
         c
     };
@@ -161,26 +164,27 @@ pub fn refine_shaft_speed_with(
         comb(mid.min(hi))
     };
     let mut best = scan(low_hz, high_hz);
-    // The octave: f/m is the shaft, f its m-th harmonic, when the comb of f/m has its own
-    // first harmonic and, on average, half the cap on the harmonics it does not share
-    // with f (the lines between f's harmonics); f/m is then as precise as the comb of f,
-    // m times finer than the grid, and the grid about it is searched again.
+    // The octave: the best comb within 1 % of f/m is the shaft, f its m-th harmonic (or a
+    // comb of other lines near it, such as the mains harmonics k · 60 Hz beside a
+    // four-pole motor's 2 f_r), when it has its own first harmonic and, on average, half
+    // the cap on its harmonics between f's.
     while best.has_first() {
         let lower = [2usize, 3].into_iter().find_map(|m| {
-            let c = comb(best.hz / m as f64);
+            let centre = best.hz / m as f64;
+            let (lo, hi) = ((centre * 0.99).max(low_hz), (centre * 1.01).min(high_hz));
+            if lo > hi {
+                return None;
+            }
+            let c = scan(lo, hi);
             let between: Vec<f64> = (1..=harmonics)
                 .filter(|k| k % m != 0)
                 .map(|k| c.capped[k - 1])
                 .collect();
             let mean = between.iter().sum::<f64>() / between.len() as f64;
-            (c.hz >= low_hz && c.has_first() && mean >= 0.5 * SPEED_LINE_CAP_BITS).then_some((m, c))
+            (c.has_first() && mean >= 0.5 * SPEED_LINE_CAP_BITS).then_some(c)
         });
-        let Some((m, c)) = lower else { break };
-        let half = m as f64 * step;
-        best = scan((c.hz - half).max(low_hz), (c.hz + half).min(high_hz));
-        if !best.has_first() {
-            best = c;
-        }
+        let Some(c) = lower else { break };
+        best = c;
     }
     let independent = ((high_hz - low_hz) / (resolution / harmonics as f64)).max(1.0);
     let evidence = (best.capped_sum() - independent.log2()).max(0.0);
@@ -198,9 +202,12 @@ struct Comb {
     hz: f64,
     /// Each harmonic's evidence (bits), capped at [`SPEED_LINE_CAP_BITS`].
     capped: Vec<f64>,
-    /// The harmonics' evidence uncapped: the tie-break within the plateau of candidates
-    /// whose harmonics all reach the cap (the strongest lines locate the speed best).
-    raw: f64,
+    /// The first harmonic's evidence uncapped (bits): the tie-break between candidates whose
+    /// harmonics all reach the cap. The unbalance line 1 × f_r is the strongest of a shaft's
+    /// comb on most machines, while a comb that fits the electrical lines (on the CWRU rig,
+    /// 23.9 Hz: 5 × 23.9 ≈ 120 Hz, 7 × 23.9 ≈ 167.5 Hz, 8 × 23.9 ≈ 191.7 Hz) has at its
+    /// first harmonic a line of no such strength.
+    first_raw: f64,
 }
 
 impl Comb {
@@ -214,8 +221,9 @@ impl Comb {
         self.capped.iter().sum()
     }
 
-    /// The order of candidates: a first harmonic, then the capped evidence, then the raw.
+    /// The order of candidates: a first harmonic, then the capped evidence, then the first
+    /// harmonic's uncapped evidence.
     fn key(&self) -> (bool, f64, f64) {
-        (self.has_first(), self.capped_sum(), self.raw)
+        (self.has_first(), self.capped_sum(), self.first_raw)
     }
 }
