@@ -69,6 +69,18 @@ fn the_octave_is_the_one_with_lines_between_the_harmonics() {
 }
 
 #[test]
+fn speeds_in_the_skirt_of_dc_are_not_estimated() {
+    // 10 s at 0.1 Hz resolution: a shaft below 0.2 Hz has its first harmonic within two
+    // resolutions of DC. The signal's 29.9 Hz comb is outside the range searched.
+    let x = sines(&harmonics(29.9, 0.02, &[]), 10.0, 0.1, 3);
+    let e = refine_shaft_speed(&x, FS, 1.0 / 60.0, 10.0 / 60.0).unwrap();
+    assert!(!e.confident && e.evidence_bits == 0.0, "{e:?}");
+    // A range reaching above it searches only there.
+    let e = refine_shaft_speed(&x, FS, 1.0 / 60.0, 35.0).unwrap();
+    assert!((e.estimated_hz - 29.9).abs() < 0.01 && e.confident, "{e:?}");
+}
+
+#[test]
 fn noise_gives_no_confident_speed() {
     for seed in 0..5 {
         let x = sines(&[], 2.0, 1.0, 10 + seed);

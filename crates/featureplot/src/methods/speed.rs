@@ -163,7 +163,18 @@ pub fn refine_shaft_speed_with(
         let mid = combs[first].hz + 0.5 * (run - 1) as f64 * step;
         comb(mid.min(hi))
     };
-    let mut best = scan(low_hz, high_hz);
+    // A shaft whose first harmonic lies within two resolutions of DC, in the skirt of the
+    // mean's leakage, cannot be told from it: such speeds are not candidates.
+    let lowest = low_hz.max(2.0 * resolution);
+    if lowest > high_hz {
+        return Ok(SpeedEstimate {
+            range_hz: (low_hz, high_hz),
+            estimated_hz: 0.5 * (low_hz + high_hz),
+            evidence_bits: 0.0,
+            confident: false,
+        });
+    }
+    let mut best = scan(lowest, high_hz);
     // The octave: the best comb within 1 % of f/m is the shaft, f its m-th harmonic (or a
     // comb of other lines near it, such as the mains harmonics k · 60 Hz beside a
     // four-pole motor's 2 f_r), when it has its own first harmonic and, on average, half
@@ -171,7 +182,7 @@ pub fn refine_shaft_speed_with(
     while best.has_first() {
         let lower = [2usize, 3].into_iter().find_map(|m| {
             let centre = best.hz / m as f64;
-            let (lo, hi) = ((centre * 0.99).max(low_hz), (centre * 1.01).min(high_hz));
+            let (lo, hi) = ((centre * 0.99).max(lowest), (centre * 1.01).min(high_hz));
             if lo > hi {
                 return None;
             }
@@ -186,7 +197,7 @@ pub fn refine_shaft_speed_with(
         let Some(c) = lower else { break };
         best = c;
     }
-    let independent = ((high_hz - low_hz) / (resolution / harmonics as f64)).max(1.0);
+    let independent = ((high_hz - lowest) / (resolution / harmonics as f64)).max(1.0);
     let evidence = (best.capped_sum() - independent.log2()).max(0.0);
     Ok(SpeedEstimate {
         range_hz: (low_hz, high_hz),
