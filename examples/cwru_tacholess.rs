@@ -6,7 +6,9 @@
 //! rpm (a user who knows little). The 48 kHz normal record is decimated to 12 kHz.
 //!
 //! An estimate is counted off when it is more than 1 % from the stored rpm (whose fault
-//! lines sit 0.2–0.3 % lower, the data set's README says).
+//! lines sit 0.2–0.3 % lower, the data set's README says). Last, the warning of a wrong
+//! given speed (`DiagnosisReport::speed_check`): how often it is raised with the stored
+//! rpm, and how often, with the rpm given 10 % low or high, it names the true speed.
 //!
 //! `cargo run --release --example cwru_tacholess [-- --out DIR --quick --seconds S]`
 //! (`--quick`: the first second of each drive-end record only).
@@ -54,6 +56,7 @@ fn main() {
         vec![0usize; n],
         vec![0usize; n],
     );
+    let (mut false_warnings, mut warned) = (0usize, [0usize; 2]);
     let mut rows = Vec::new();
     let mut records = Vec::new();
     for record in manifest.iter().filter(|r| !(opts.quick && r.fan_end)) {
@@ -65,8 +68,23 @@ fn main() {
             x.truncate(((s * 12_000.0) as usize).max(256));
         }
         let want = label(&record.fault);
-        let nominal = run(&x, ShaftSpeed::nominal(record.rpm / 60.0)).verdict();
+        let at_stored = run(&x, ShaftSpeed::nominal(record.rpm / 60.0));
+        let nominal = at_stored.verdict();
         right[0] += usize::from(nominal == want);
+        // The warning of a wrong given speed: with the stored rpm (a false warning), and
+        // with it 10 % low and high (the warning with the true speed).
+        false_warnings += usize::from(at_stored.speed_check.is_some());
+        let mut wrong_speed = Vec::new();
+        for factor in [0.9, 1.1] {
+            let r = run(&x, ShaftSpeed::nominal(factor * record.rpm / 60.0));
+            let found = r
+                .speed_check
+                .map(|w| w.estimated_hz * 60.0 / record.rpm - 1.0);
+            warned[usize::from(factor > 1.0)] +=
+                usize::from(found.is_some_and(|e| e.abs() <= 0.01));
+            wrong_speed.push(json!({"factor": factor, "warned_rpm":
+                r.speed_check.map(|w| w.estimated_hz * 60.0), "verdict": r.verdict().name()}));
+        }
         let mut row = vec![
             record.name.clone(),
             record.fault.clone(),
@@ -108,6 +126,8 @@ fn main() {
         records.push(json!({
             "name": record.name, "label": record.fault, "rpm": record.rpm,
             "nominal_verdict": nominal.name(), "ranges": per_range,
+            "stored_rpm_warned": at_stored.speed_check.map(|w| w.estimated_hz * 60.0),
+            "wrong_rpm": wrong_speed,
         }));
     }
     println!(
@@ -153,11 +173,20 @@ fn main() {
         ],
         &summary,
     );
+    println!(
+        "\nthe wrong-speed warning (shaft harmonics within ± 20 % of the given rpm, outside its \
+         ± 2 %): {false_warnings} of {} records warned with the stored rpm; with the rpm 10 % \
+         low / high, {} / {} warned with the speed within 1 % of the stored rpm",
+        rows.len(),
+        warned[0],
+        warned[1]
+    );
     let path = opts.write_json(
         "cwru_tacholess.json",
         &json!({"quick": opts.quick, "seconds": seconds, "records": records,
                 "right": right, "same_as_nominal": same, "estimates_off": off,
-                "unconfident": unconfident}),
+                "unconfident": unconfident, "false_warnings": false_warnings,
+                "warned_at_wrong_rpm": warned}),
     );
     println!("wrote {}", path.display());
 }

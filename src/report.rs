@@ -52,6 +52,9 @@ pub fn fused_json(
             "shaft_harmonics_estimate_hz": r.speed.estimated_hz,
             "shaft_harmonics_evidence_bits": r.speed.evidence_bits,
             "shaft_harmonics_confident": r.speed.confident,
+            // A confident shaft-harmonic estimate within ± 20 % of a nominal speed but
+            // outside the speeds searched (the given speed is probably wrong), else null.
+            "shaft_harmonics_outside_given_hz": r.speed_check.map(|w| w.estimated_hz),
             "from_fault_lines_hz": d.faults.first().and_then(|x| {
                 let m = r.method(x.method)?;
                 let ff = m.fault(x.kind)?;

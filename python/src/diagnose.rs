@@ -317,11 +317,14 @@ pub fn diagnose(
     pipeline.kurtogram = kurtogram;
     let (report, warnings) = py
         .detach(|| {
-            let warnings: Vec<String> = signal_warnings(samples)
+            let mut warnings: Vec<String> = signal_warnings(samples)
                 .iter()
                 .map(|w| w.to_string())
                 .collect();
-            pipeline.run(samples, fs).map(|r| (r, warnings))
+            pipeline.run(samples, fs).map(|r| {
+                warnings.extend(r.speed_warning());
+                (r, warnings)
+            })
         })
         .map_err(value_error)?;
     for w in &warnings {

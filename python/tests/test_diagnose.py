@@ -60,6 +60,23 @@ def test_rpm_range_and_shaft_hz():
     assert c.verdict == "outer_race"
 
 
+def test_a_wrong_speed_is_warned_of():
+    # An outer-race fault on a shaft with harmonics 1-8 (residual unbalance and
+    # misalignment), the speed given 10 % low: the shaft harmonics name the true speed in a
+    # warning, in the document's warnings too; with the true speed, none.
+    t = np.arange(int(4 * FS)) / FS
+    shaft = sum(0.05 * np.sin(2 * np.pi * k * FR * t + k) for k in range(1, 9))
+    x = synthetic("outer_race") + np.resize(shaft, len(synthetic("outer_race")))
+    with pytest.warns(UserWarning, match="the shaft harmonics show 179[0-9].[0-9] rpm"):
+        d = machdiag.diagnose(x, FS, rpm=0.9 * RPM, bearing="skf-6205")
+    assert any("shaft harmonics" in w for w in d.to_dict()["warnings"])
+    assert d.to_dict()["speed"]["shaft_harmonics_outside_given_hz"] == pytest.approx(FR, rel=2e-3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205")
+    assert d.to_dict()["speed"]["shaft_harmonics_outside_given_hz"] is None
+
+
 def test_result_object():
     x = synthetic("inner_race")
     d = machdiag.diagnose(x, FS, rpm=RPM, bearing=machdiag.Bearing(9, 7.94004, 39.03998), source="rec.f32")

@@ -292,6 +292,11 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     // The kurtogram is reported (its most impulsive band), not used by the decision.
     pipeline.kurtogram = true;
     let report = pipeline.run(&samples, fs)?;
+    let mut warnings: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+    if let Some(w) = report.speed_warning() {
+        eprintln!("warning: {w}");
+        warnings.push(w);
+    }
     if let Some(path) = &args.plot {
         let title = figure_title(&source, &pipeline, fs);
         fused_figure(path, &title, &samples, fs, &report, &unit_label(&args))?;
@@ -302,7 +307,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
             v["speed"]["stored_in_file"] =
                 serde_json::json!({"variable": s.variable, "rpm": s.rpm});
         }
-        v["warnings"] = warnings.iter().map(|w| w.to_string()).collect();
+        v["warnings"] = warnings.into();
         if let Some((healthy, c)) = &calibration {
             v["calibration"] = calibration_json(healthy, c);
         }

@@ -132,3 +132,35 @@ fn with_only_a_range_the_fault_lines_are_searched_around_the_estimate() {
     assert_eq!(r.shaft_range_hz, (1000.0 / 60.0, 2000.0 / 60.0));
     assert_eq!(r.verdict(), Verdict::InnerRace, "{:?}", r.decision);
 }
+
+#[test]
+fn a_wrong_given_speed_is_warned_of_with_the_shaft_harmonics_speed() {
+    // The machine turns at 29.95 Hz; the speed is given 10 % low, outside the ± 2 % the
+    // fault lines are searched in, but within the ± 20 % the shaft harmonics are checked.
+    let bearing = BearingKinematics::skf_6205();
+    let shaft = 29.95;
+    let mut s = SyntheticBearing::new(bearing, shaft, FS, 4.0)
+        .with_fault(FaultKind::OuterRace, 1.0)
+        .with_seed(8);
+    s.shaft_harmonics = vec![0.2, 0.1, 0.08, 0.05, 0.04, 0.03, 0.02, 0.02];
+    let x = s.generate().unwrap();
+    let run = |hz: f64| {
+        BearingDiagnosis::new(bearing, ShaftSpeed::nominal(hz))
+            .run(&x, FS)
+            .unwrap()
+    };
+    let wrong = run(0.9 * shaft);
+    let check = wrong.speed_check.expect("a warning");
+    assert!((check.estimated_hz / shaft - 1.0).abs() < 1e-3, "{check:?}");
+    let text = wrong.speed_warning().unwrap();
+    assert!(
+        text.contains(&format!("{:.1} rpm", check.estimated_hz * 60.0)),
+        "{text}"
+    );
+    // With the true speed, or 1.5 % off (within the uncertainty), no warning.
+    for hz in [shaft, 1.015 * shaft] {
+        let r = run(hz);
+        assert!(r.speed_check.is_none(), "{hz}: {:?}", r.speed_check);
+        assert!(r.speed_warning().is_none());
+    }
+}

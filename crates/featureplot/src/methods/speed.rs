@@ -85,10 +85,28 @@ pub fn refine_shaft_speed_with(
     low_hz: f64,
     high_hz: f64,
 ) -> Result<SpeedEstimate, FeatureError> {
+    let [e] = refine_shaft_speeds_with(planner, signal, fs, [(low_hz, high_hz)])?;
+    Ok(e)
+}
+
+/// [`refine_shaft_speed`] over several ranges `(low_hz, high_hz)` of one signal, its
+/// spectrum computed once.
+///
+/// # Errors
+///
+/// As [`refine_shaft_speed`], for any of the ranges.
+pub fn refine_shaft_speeds_with<const R: usize>(
+    planner: &mut rustfft::FftPlanner<f64>,
+    signal: &[f64],
+    fs: f64,
+    ranges: [(f64, f64); R],
+) -> Result<[SpeedEstimate; R], FeatureError> {
     FeatureError::check_signal(signal, fs, 64)?;
     let n = signal.len();
-    if !(low_hz > 0.0 && high_hz >= low_hz && high_hz < fs / 2.0) {
-        return Err(FeatureError::InvalidBand { low_hz, high_hz });
+    for &(low_hz, high_hz) in &ranges {
+        if !(low_hz > 0.0 && high_hz >= low_hz && high_hz < fs / 2.0) {
+            return Err(FeatureError::InvalidBand { low_hz, high_hz });
+        }
     }
     let mean = signal.iter().sum::<f64>() / n as f64;
     let mut buf: Vec<Complex64> = signal
@@ -101,12 +119,20 @@ pub fn refine_shaft_speed_with(
         .collect();
     planner.plan_fft_forward(n).process(&mut buf);
     let resolution = fs / n as f64;
-    let harmonics = SPEED_HARMONICS
-        .min(((fs / 2.0) / high_hz).floor() as usize)
-        .max(1);
+    let harmonics_of = |high_hz: f64| {
+        SPEED_HARMONICS
+            .min(((fs / 2.0) / high_hz).floor() as usize)
+            .max(1)
+    };
     let floor_bins = (FLOOR_HALF_WIDTH).ceil() as usize;
-    let keep =
-        (((harmonics as f64 + 1.0) * high_hz / resolution).ceil() as usize + 1).min(n / 2 + 1);
+    let keep = ranges
+        .iter()
+        .map(|&(_, high_hz)| {
+            ((harmonics_of(high_hz) as f64 + 1.0) * high_hz / resolution).ceil() as usize + 1
+        })
+        .max()
+        .unwrap_or(1)
+        .min(n / 2 + 1);
     let reach = (keep + floor_bins).min(n / 2 + 1);
     let values: Vec<f64> = buf[..reach].iter().map(|c| c.norm()).collect();
     let floor = running_median(&values, floor_bins, keep, 1);
@@ -117,6 +143,18 @@ pub fn refine_shaft_speed_with(
         values: values[..keep].to_vec(),
         floor,
     };
+    Ok(ranges.map(|(low_hz, high_hz)| estimate(&spectrum, low_hz, high_hz, harmonics_of(high_hz))))
+}
+
+/// The estimate over `[low_hz, high_hz]` from the amplitude spectrum, with `harmonics`
+/// harmonics per comb.
+fn estimate(
+    spectrum: &EnvelopeSpectrum,
+    low_hz: f64,
+    high_hz: f64,
+    harmonics: usize,
+) -> SpeedEstimate {
+    let resolution = spectrum.resolution_hz;
     // The Hann window's main lobe is two bins wide: windows of ±1 bin around each harmonic.
     let comb = |f: f64| {
         let mut c = Comb {
@@ -167,12 +205,12 @@ pub fn refine_shaft_speed_with(
     // mean's leakage, cannot be told from it: such speeds are not candidates.
     let lowest = low_hz.max(2.0 * resolution);
     if lowest > high_hz {
-        return Ok(SpeedEstimate {
+        return SpeedEstimate {
             range_hz: (low_hz, high_hz),
             estimated_hz: 0.5 * (low_hz + high_hz),
             evidence_bits: 0.0,
             confident: false,
-        });
+        };
     }
     let mut best = scan(lowest, high_hz);
     // The octave: the best comb within 1 % of f/m is the shaft, f its m-th harmonic (or a
@@ -199,12 +237,12 @@ pub fn refine_shaft_speed_with(
     }
     let independent = ((high_hz - lowest) / (resolution / harmonics as f64)).max(1.0);
     let evidence = (best.capped_sum() - independent.log2()).max(0.0);
-    Ok(SpeedEstimate {
+    SpeedEstimate {
         range_hz: (low_hz, high_hz),
         estimated_hz: best.hz,
         evidence_bits: evidence,
         confident: best.has_first() && evidence >= SPEED_CONFIDENCE_BITS,
-    })
+    }
 }
 
 /// One speed candidate's comb of shaft harmonics.

@@ -8,7 +8,9 @@
 //!    uncertainty widened by the rolling elements' slip (the fault-line comb over a fine
 //!    speed grid), not around that estimate: shaft harmonics can be masked or mimicked by
 //!    electrical lines near them. With only a range (tacholess), around a confident
-//!    estimate ± 2 % ([`BearingDiagnosis::searched_shaft`]), else over the whole range.
+//!    estimate ± 2 % ([`BearingDiagnosis::searched_shaft`]), else over the whole range. A
+//!    nominal speed the shaft harmonics contradict within ± 20 % is warned of
+//!    ([`DiagnosisReport::speed_warning`]).
 //! 3. *Prewhitening*: the cepstrum prewhitened signal, X(f)/|X(f)| (Borghesani et al.,
 //!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
 //!    and equalises resonances, leaving the impulsive part.
@@ -58,7 +60,7 @@ use crate::methods::envelope::{
     explained_intervals, score_fault, CombSearch, EnvelopeSpectrum, FaultEvidence, SignalSpectrum,
 };
 use crate::methods::kurtogram::{kurtogram, max_level, Kurtogram, KurtogramBand};
-use crate::methods::speed::{refine_shaft_speed_with, SpeedEstimate};
+use crate::methods::speed::{refine_shaft_speed_with, refine_shaft_speeds_with, SpeedEstimate};
 
 pub use calibration::HealthyCalibration;
 pub use decision::{decide, Decision, FaultDecision, Thresholds, CALIBRATED};
@@ -70,6 +72,11 @@ pub const SLIP: f64 = 0.02;
 
 /// Default relative uncertainty of a nominal speed.
 pub const SPEED_UNCERTAINTY: f64 = 0.02;
+
+/// How far from a nominal speed (relative) the shaft harmonics are also searched, to warn of
+/// a given speed that is wrong (a motor's rpm given for a belt-driven shaft, a misread
+/// nameplate): ± 20 %, less than the octave, whose shaft-harmonic combs share lines.
+pub const SPEED_CHECK: f64 = 0.2;
 
 /// Smallest width of a demodulation band relative to the highest fault frequency searched.
 pub const MIN_BAND_FACTOR: f64 = 4.5;
@@ -173,6 +180,11 @@ pub struct BearingDiagnosis {
 pub struct DiagnosisReport {
     /// The speed refinement.
     pub speed: SpeedEstimate,
+    /// With a nominal speed: the shaft-harmonic estimate over ± [`SPEED_CHECK`] of it when
+    /// that is confident, outside the speeds searched, and at least as strong as the
+    /// estimate within them: the given speed is probably wrong, and the fault lines were
+    /// searched at the wrong place ([`DiagnosisReport::speed_warning`]).
+    pub speed_check: Option<SpeedEstimate>,
     /// The shaft frequency the fault frequencies are centred on (Hz).
     pub shaft_hz: f64,
     /// The shaft frequencies the fault lines were searched for (Hz, before the slip): the
@@ -267,6 +279,29 @@ impl BearingDiagnosis {
         }
     }
 
+    /// The range the shaft harmonics are checked over ([`DiagnosisReport::speed_check`]):
+    /// ± [`SPEED_CHECK`] of a nominal speed, below the Nyquist frequency (none for a range).
+    fn speed_check_range(&self, fs: f64) -> Option<(f64, f64)> {
+        let ShaftSpeed::Nominal { hz, .. } = self.speed else {
+            return None;
+        };
+        let top = (hz * (1.0 + SPEED_CHECK)).min(0.999 * fs / 2.0);
+        let bottom = hz * (1.0 - SPEED_CHECK);
+        (bottom < top).then_some((bottom, top))
+    }
+
+    /// The wide estimate when it contradicts the speeds `searched`: confident, outside
+    /// them, and at least as strong as the estimate `within` them.
+    fn contradicts(
+        within: &SpeedEstimate,
+        wide: SpeedEstimate,
+        searched: (f64, f64),
+    ) -> Option<SpeedEstimate> {
+        let outside = !(searched.0..=searched.1).contains(&wide.estimated_hz);
+        let stronger = !within.confident || wide.evidence_bits >= within.evidence_bits;
+        (wide.confident && outside && stronger).then_some(wide)
+    }
+
     fn searches(&self, shaft: (f64, f64), f: &FaultFrequencies) -> Vec<CombSearch> {
         let fr = f.shaft_hz;
         [
@@ -350,7 +385,17 @@ impl BearingDiagnosis {
         let nyquist = fs / 2.0;
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
-        let speed = refine_shaft_speed_with(planner, signal, fs, lo, hi.min(0.999 * nyquist))?;
+        let within = (lo, hi.min(0.999 * nyquist));
+        let (speed, speed_check) = match self.speed_check_range(fs) {
+            Some(wide) => {
+                let [speed, wide] = refine_shaft_speeds_with(planner, signal, fs, [within, wide])?;
+                (speed, Self::contradicts(&speed, wide, (lo, hi)))
+            }
+            None => (
+                refine_shaft_speed_with(planner, signal, fs, within.0, within.1)?,
+                None,
+            ),
+        };
         let (shaft, shaft_range) = self.searched_shaft(&speed);
         let freqs = self.kinematics.fault_frequencies(shaft)?;
         let searches = self.searches(shaft_range, &freqs);
@@ -481,6 +526,7 @@ impl BearingDiagnosis {
             .map_or_else(|| whole.clone(), |i| bands.best_of(i).1.clone());
         Ok(DiagnosisReport {
             speed,
+            speed_check,
             shaft_hz: shaft,
             shaft_range_hz: shaft_range,
             fault_frequencies: freqs,
@@ -536,6 +582,22 @@ impl BearingDiagnosis {
 }
 
 impl DiagnosisReport {
+    /// The warning of a given speed the shaft harmonics contradict
+    /// ([`DiagnosisReport::speed_check`]), in rpm.
+    pub fn speed_warning(&self) -> Option<String> {
+        let w = self.speed_check?;
+        let (lo, hi) = self.shaft_range_hz;
+        Some(format!(
+            "the shaft harmonics show {:.1} rpm ({:.0} bits), outside the {:.1}-{:.1} rpm \
+             searched: the fault lines were looked for at the given speed; check it, or give \
+             only a speed range",
+            w.estimated_hz * 60.0,
+            w.evidence_bits,
+            lo * 60.0,
+            hi * 60.0
+        ))
+    }
+
     /// The verdict.
     pub fn verdict(&self) -> Verdict {
         self.decision.verdict
