@@ -255,6 +255,7 @@ impl BearingDiagnosis {
         (sd <= 1e-9 * mean.abs().max(f64::MIN_POSITIVE) || sd == 0.0)
             .then_some(NoSignal { std_dev: sd, mean })
     }
+
     /// The shaft frequency the fault frequencies are centred on and the range of shaft
     /// frequencies their lines are searched for (Hz). A nominal speed: itself and its
     /// uncertainty (the shaft harmonics can sit near electrical lines, and a fault comb over
