@@ -92,17 +92,25 @@ fn noise_gives_no_confident_speed() {
     }
 }
 
+const SHAFT: f64 = 29.95;
+
+/// 4 s of an SKF 6205 at [`SHAFT`] with `fault` and shaft harmonics 1-8.
+fn machine(fault: FaultKind, seed: u64) -> SyntheticBearing {
+    let mut s = SyntheticBearing::new(BearingKinematics::skf_6205(), SHAFT, FS, 4.0)
+        .with_fault(fault, 1.0)
+        .with_seed(seed);
+    s.shaft_harmonics = vec![0.2, 0.1, 0.08, 0.05, 0.04, 0.03, 0.02, 0.02];
+    s
+}
+
 #[test]
 fn with_only_a_range_the_fault_lines_are_searched_around_the_estimate() {
     // An inner-race fault at 29.95 Hz on a machine with shaft harmonics, only 1000-2000 rpm
     // known: the estimate from the harmonics sets the speed, the fault lines are searched
     // ± SPEED_UNCERTAINTY about it, and the verdict is the fault's.
     let bearing = BearingKinematics::skf_6205();
-    let shaft = 29.95;
-    let mut s = SyntheticBearing::new(bearing, shaft, FS, 4.0)
-        .with_fault(FaultKind::InnerRace, 1.0)
-        .with_seed(7);
-    s.shaft_harmonics = vec![0.2, 0.1, 0.08, 0.05, 0.04, 0.03, 0.02, 0.02];
+    let shaft = SHAFT;
+    let mut s = machine(FaultKind::InnerRace, 7);
     let x = s.generate().unwrap();
     let range = ShaftSpeed::Range {
         low_hz: 1000.0 / 60.0,
@@ -138,12 +146,8 @@ fn a_wrong_given_speed_is_warned_of_with_the_shaft_harmonics_speed() {
     // The machine turns at 29.95 Hz; the speed is given 10 % low, outside the ± 2 % the
     // fault lines are searched in, but within the ± 20 % the shaft harmonics are checked.
     let bearing = BearingKinematics::skf_6205();
-    let shaft = 29.95;
-    let mut s = SyntheticBearing::new(bearing, shaft, FS, 4.0)
-        .with_fault(FaultKind::OuterRace, 1.0)
-        .with_seed(8);
-    s.shaft_harmonics = vec![0.2, 0.1, 0.08, 0.05, 0.04, 0.03, 0.02, 0.02];
-    let x = s.generate().unwrap();
+    let shaft = SHAFT;
+    let x = machine(FaultKind::OuterRace, 8).generate().unwrap();
     let run = |hz: f64| {
         BearingDiagnosis::new(bearing, ShaftSpeed::nominal(hz))
             .run(&x, FS)
