@@ -3,7 +3,7 @@
 //! package (whose `Diagnosis.to_dict()` returns the same content).
 
 use featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, HealthyCalibration};
-use featureplot::{AnalysisResult, BearingAnalysis, FaultFrequencies, FaultKind};
+use featureplot::{AnalysisResult, BearingAnalysis, FaultFrequencies};
 use serde_json::{json, Value};
 
 /// The `fault_frequencies_hz` object of both JSON schemas.
@@ -55,16 +55,7 @@ pub fn fused_json(
             // A confident shaft-harmonic estimate within ± 20 % of a nominal speed but
             // outside the speeds searched (the given speed is probably wrong), else null.
             "shaft_harmonics_outside_given_hz": r.speed_check.map(|w| w.estimated_hz),
-            "from_fault_lines_hz": d.faults.first().and_then(|x| {
-                let m = r.method(x.method)?;
-                let ff = m.fault(x.kind)?;
-                let order = match x.kind {
-                    FaultKind::InnerRace => f.bpfi_hz,
-                    FaultKind::OuterRace => f.bpfo_hz,
-                    FaultKind::Ball => f.ball_fault_hz,
-                } / f.shaft_hz;
-                (x.reported).then_some(ff.fundamental_hz / order)
-            }),
+            "from_fault_lines_hz": r.fault_line_speed_hz(),
         },
         "kurtogram_band": r.band.map(|b| json!({"center_hz": b.center_hz,
             "bandwidth_hz": b.bandwidth_hz, "level": b.level, "kurtosis": b.kurtosis})),

@@ -444,6 +444,19 @@ fn print_fused(
         lo * 60.0,
         hi * 60.0
     );
+    let lines = r.fault_line_speed_hz().map_or(String::new(), |f| {
+        format!("; the verdict's fault lines at {:.1} rpm", f * 60.0)
+    });
+    say!(
+        "speed:    shaft harmonics {:.1} rpm ({}, {:.0} bits){lines}",
+        r.speed.estimated_hz * 60.0,
+        if r.speed.confident {
+            "confident"
+        } else {
+            "not confident"
+        },
+        r.speed.evidence_bits
+    );
     say!(
         "bearing:  {} balls, d = {:.3} mm, D = {:.3} mm; at {:.1} rpm BPFI {:.2} Hz, BPFO {:.2} Hz, BF {:.2} Hz, FTF {:.2} Hz",
         k.balls(),

@@ -583,6 +583,21 @@ impl BearingDiagnosis {
 }
 
 impl DiagnosisReport {
+    /// The shaft speed the verdict's fault lines show (Hz): the reported strongest fault's
+    /// fundamental over its kinematic order (BPFI, BPFO or 2·BSF per shaft turn); none for
+    /// a healthy verdict.
+    pub fn fault_line_speed_hz(&self) -> Option<f64> {
+        let x = self.decision.faults.first().filter(|x| x.reported)?;
+        let found = self.method(x.method)?.fault(x.kind)?.fundamental_hz;
+        let f = &self.fault_frequencies;
+        let order = match x.kind {
+            FaultKind::InnerRace => f.bpfi_hz,
+            FaultKind::OuterRace => f.bpfo_hz,
+            FaultKind::Ball => f.ball_fault_hz,
+        } / f.shaft_hz;
+        Some(found / order)
+    }
+
     /// The warning of a given speed the shaft harmonics contradict
     /// ([`DiagnosisReport::speed_check`]), in rpm.
     pub fn speed_warning(&self) -> Option<String> {
