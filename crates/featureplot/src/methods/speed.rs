@@ -179,27 +179,22 @@ fn estimate(
     // same line, over a plateau 2 bins / K wide).
     let scan = |lo: f64, hi: f64| {
         let count = ((hi - lo) / step).ceil() as usize + 1;
-        let combs: Vec<Comb> = (0..count)
-            .map(|i| comb((lo + i as f64 * step).min(hi)))
-            .collect();
-        let top = combs.iter().map(Comb::key).fold(
-            (false, f64::NEG_INFINITY, f64::NEG_INFINITY),
-            |a, b| {
-                if b > a {
-                    b
-                } else {
-                    a
-                }
-            },
-        );
-        let first = combs.iter().position(|c| c.key() == top).unwrap_or(0);
-        let run = combs[first..]
-            .iter()
-            .take_while(|c| c.key() == top)
-            .count()
-            .max(1);
-        let mid = combs[first].hz + 0.5 * (run - 1) as f64 * step;
-        comb(mid.min(hi))
+        let at = |i: usize| (lo + i as f64 * step).min(hi);
+        // The best key, where its first run starts, how long that run is, and whether it
+        // is still running.
+        let mut top = (false, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let (mut first, mut run, mut open) = (0usize, 0usize, false);
+        for i in 0..count {
+            let key = comb(at(i)).key();
+            if key > top {
+                (top, first, run, open) = (key, i, 1, true);
+            } else if open && key == top {
+                run += 1;
+            } else {
+                open = false;
+            }
+        }
+        comb((at(first) + 0.5 * (run.max(1) - 1) as f64 * step).min(hi))
     };
     // A shaft whose first harmonic lies within two resolutions of DC, in the skirt of the
     // mean's leakage, cannot be told from it: such speeds are not candidates.
