@@ -584,18 +584,13 @@ impl BearingDiagnosis {
 
 impl DiagnosisReport {
     /// The shaft speed the verdict's fault lines show (Hz): the reported strongest fault's
-    /// fundamental over its kinematic order (BPFI, BPFO or 2·BSF per shaft turn); none for
-    /// a healthy verdict.
+    /// fundamental times its search's shaft ratio (shaft turns per BPFI, BPFO or 2·BSF);
+    /// none for a healthy verdict.
     pub fn fault_line_speed_hz(&self) -> Option<f64> {
         let x = self.decision.faults.first().filter(|x| x.reported)?;
         let found = self.method(x.method)?.fault(x.kind)?.fundamental_hz;
-        let f = &self.fault_frequencies;
-        let order = match x.kind {
-            FaultKind::InnerRace => f.bpfi_hz,
-            FaultKind::OuterRace => f.bpfo_hz,
-            FaultKind::Ball => f.ball_fault_hz,
-        } / f.shaft_hz;
-        Some(found / order)
+        let search = self.searches.iter().find(|s| s.kind == x.kind)?;
+        Some(found * search.shaft_ratio)
     }
 
     /// The warning of a given speed the shaft harmonics contradict
