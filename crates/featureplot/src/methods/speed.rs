@@ -159,7 +159,7 @@ fn estimate(
     let comb = |f: f64| {
         let mut c = Comb {
             hz: f,
-            capped: vec![0.0; harmonics],
+            capped: [0.0; SPEED_HARMONICS],
             first_raw: 0.0,
         };
         for k in 1..=harmonics {
@@ -220,11 +220,10 @@ fn estimate(
                 return None;
             }
             let c = scan(lo, hi);
-            let between: Vec<f64> = (1..=harmonics)
+            let (sum, count) = (1..=harmonics)
                 .filter(|k| k % m != 0)
-                .map(|k| c.capped[k - 1])
-                .collect();
-            let mean = between.iter().sum::<f64>() / between.len() as f64;
+                .fold((0.0, 0usize), |(s, n), k| (s + c.capped[k - 1], n + 1));
+            let mean = sum / count as f64;
             (c.has_first() && mean >= 0.5 * SPEED_LINE_CAP_BITS).then_some(c)
         });
         let Some(c) = lower else { break };
@@ -244,8 +243,9 @@ fn estimate(
 struct Comb {
     /// The candidate (Hz).
     hz: f64,
-    /// Each harmonic's evidence (bits), capped at [`SPEED_LINE_CAP_BITS`].
-    capped: Vec<f64>,
+    /// Each harmonic's evidence (bits), capped at [`SPEED_LINE_CAP_BITS`] (0 beyond the
+    /// harmonics the range allows).
+    capped: [f64; SPEED_HARMONICS],
     /// The first harmonic's evidence uncapped (bits): the tie-break between candidates whose
     /// harmonics all reach the cap. The unbalance line 1 × f_r is the strongest of a shaft's
     /// comb on most machines, while a comb that fits the electrical lines (on the CWRU rig,
