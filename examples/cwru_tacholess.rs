@@ -10,13 +10,16 @@
 //! given speed (`DiagnosisReport::speed_check`): how often it is raised with the stored
 //! rpm, and how often, with the rpm given 10 % low or high, it names the true speed.
 //!
+//! Figure and JSON: `target/figures/cwru_tacholess.{svg,json}`.
+//!
 //! `cargo run --release --example cwru_tacholess [-- --out DIR --quick --seconds S]`
 //! (`--quick`: the first second of each drive-end record only).
 
 use machdiag::example_support::{cwru_record_samples, cwru_subset, print_table, ExampleOptions};
 use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, ShaftSpeed};
 use machdiag::featureplot::preprocess::decimate;
-use machdiag::featureplot::{BearingKinematics, Verdict};
+use machdiag::featureplot::BearingKinematics;
+use machdiag::plot::{BarPlot, Panel};
 use serde_json::json;
 
 const RANGES_RPM: [(f64, f64); 4] = [
@@ -25,16 +28,6 @@ const RANGES_RPM: [(f64, f64); 4] = [
     (1500.0, 3000.0),
     (600.0, 3600.0),
 ];
-
-fn label(fault: &str) -> Verdict {
-    match fault {
-        "normal" => Verdict::Healthy,
-        "inner" => Verdict::InnerRace,
-        "outer" => Verdict::OuterRace,
-        "ball" => Verdict::Ball,
-        _ => Verdict::Multiple,
-    }
-}
 
 fn run(samples: &[f64], speed: ShaftSpeed) -> DiagnosisReport {
     BearingDiagnosis::new(BearingKinematics::skf_6205(), speed)
@@ -67,10 +60,10 @@ fn main() {
         if let Some(s) = seconds {
             x.truncate(((s * 12_000.0) as usize).max(256));
         }
-        let want = label(&record.fault);
+        let want = record.expected_verdict();
         let at_stored = run(&x, ShaftSpeed::nominal(record.rpm / 60.0));
         let nominal = at_stored.verdict();
-        right[0] += usize::from(nominal == want);
+        right[0] += usize::from(Some(nominal) == want);
         // The warning of a wrong given speed: with the stored rpm (a false warning), and
         // with it 10 % low and high (the warning with the true speed).
         false_warnings += usize::from(at_stored.speed_check.is_some());
@@ -101,7 +94,7 @@ fn main() {
             );
             let error = r.speed.estimated_hz * 60.0 / record.rpm - 1.0;
             let verdict = r.verdict();
-            right[i + 1] += usize::from(verdict == want);
+            right[i + 1] += usize::from(Some(verdict) == want);
             same[i] += usize::from(verdict == nominal);
             off[i] += usize::from(error.abs() > 0.01);
             unconfident[i] += usize::from(!r.speed.confident);
@@ -181,6 +174,35 @@ fn main() {
         warned[0],
         warned[1]
     );
+    // The figure: per speed given, the right verdicts and those the same as with the rpm.
+    let categories: Vec<String> = std::iter::once("stored rpm ± 2 %".to_string())
+        .chain(
+            RANGES_RPM
+                .iter()
+                .map(|(lo, hi)| format!("{lo:.0}-{hi:.0} rpm")),
+        )
+        .collect();
+    let same_bars: Vec<f64> = std::iter::once(rows.len() as f64)
+        .chain(same.iter().map(|&v| v as f64))
+        .collect();
+    let svg = opts.write_figure(
+        "cwru_tacholess.svg",
+        &[Panel::Bars(BarPlot {
+            title: format!(
+                "CWRU subset, {} records{}: the fused verdicts with only a speed range known",
+                rows.len(),
+                seconds.map_or(String::new(), |s| format!(", first {s} s"))
+            ),
+            y_label: "records".into(),
+            categories,
+            groups: vec![
+                ("right".into(), right.iter().map(|&v| v as f64).collect()),
+                ("same verdict as with the rpm".into(), same_bars),
+            ],
+        })],
+        1,
+        (1200, 500),
+    );
     let path = opts.write_json(
         "cwru_tacholess.json",
         &json!({"quick": opts.quick, "seconds": seconds, "records": records,
@@ -188,5 +210,5 @@ fn main() {
                 "unconfident": unconfident, "false_warnings": false_warnings,
                 "warned_at_wrong_rpm": warned}),
     );
-    println!("wrote {}", path.display());
+    println!("wrote {} and {}", svg.display(), path.display());
 }

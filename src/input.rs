@@ -616,6 +616,21 @@ pub struct CwruRecord {
     pub fan_end: bool,
 }
 
+impl CwruRecord {
+    /// The verdict its label names (`normal` → healthy, `inner`, `outer`, `ball`), or
+    /// `None` for a label the manifest does not define.
+    pub fn expected_verdict(&self) -> Option<featureplot::Verdict> {
+        use featureplot::Verdict;
+        match self.fault.as_str() {
+            "normal" => Some(Verdict::Healthy),
+            "inner" => Some(Verdict::InnerRace),
+            "outer" => Some(Verdict::OuterRace),
+            "ball" => Some(Verdict::Ball),
+            _ => None,
+        }
+    }
+}
+
 /// The CWRU data folder: `$MACHDIAG_CWRU_DIR` or `../shared/data/cwru` relative to the
 /// workspace root.
 pub fn cwru_dir() -> PathBuf {

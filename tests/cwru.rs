@@ -113,13 +113,9 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
     for name in PEER_RIGHT {
         let r = by_name(&all, name);
         let (x, fs) = samples(r);
-        let want = match r.fault.as_str() {
-            "normal" => Verdict::Healthy,
-            "inner" => Verdict::InnerRace,
-            "outer" => Verdict::OuterRace,
-            "ball" => Verdict::Ball,
-            other => panic!("unknown label {other}"),
-        };
+        let want = r
+            .expected_verdict()
+            .unwrap_or_else(|| panic!("unknown label {}", r.fault));
         let got = BearingDiagnosis::new(
             BearingKinematics::skf_6205(),
             ShaftSpeed::nominal(r.rpm / 60.0),
