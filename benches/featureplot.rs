@@ -2,6 +2,9 @@
 //! straightforward NumPy reshape-and-mean per n) on the same signal length.
 //! The fused diagnosis (`diagnose`'s pipeline) on 10 s of noise at 12 and 48 kHz, one
 //! thread; peer: `python3 benches/peers/diagnose_peer.py --bench` (its envelope methods).
+//! The fast kurtogram alone (the levels `diagnose` asks for at 48 kHz: 3); peer:
+//! `python3 benches/peers/kurtogram.py --bench` (SciPy `upfirdn`, which also computes only
+//! the kept outputs).
 //! Run: `cargo bench --bench featureplot`.
 
 use std::hint::black_box;
@@ -104,5 +107,18 @@ fn bench_pipeline(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_featureplot, bench_pipeline);
+fn bench_kurtogram(c: &mut Criterion) {
+    use machdiag::featureplot::methods::kurtogram::kurtogram;
+    let mut g = c.benchmark_group("kurtogram_10s");
+    g.sample_size(10);
+    for (fs, levels) in [(48_000.0, 3), (48_000.0, 8)] {
+        let x = noise(fs, 10.0);
+        g.bench_function(format!("{}k_{levels}_levels", fs / 1e3), |b| {
+            b.iter(|| black_box(kurtogram(&x, fs, levels).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_featureplot, bench_pipeline, bench_kurtogram);
 criterion_main!(benches);

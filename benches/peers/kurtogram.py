@@ -10,12 +10,23 @@ written from the definition in crates/featureplot/src/methods/kurtogram.rs' docu
   while it is <= K.
 
 Prints the map of the test signal of crates/featureplot/tests/kurtogram.rs (N = 4096, an
-LCG noise with a decaying 0.3-cycle/sample burst every 97 samples), K = 4, to 17 digits.
+LCG noise with a decaying 0.3-cycle/sample burst every 97 samples), K = 4, to 17 digits;
+`--n N --levels K` for another length (the test's second case: N = 1999, K = 3, a length
+that no split divides).
 
-Run: python3 benches/peers/kurtogram.py
+`--bench`: times the same tree written as a competent user writes it for speed
+(`scipy.signal.upfirdn`, which computes only the kept outputs of each filter-and-decimate),
+on 10 s of Gaussian noise at 48 kHz, 3 and 8 levels, best of 5; the counterpart of
+`cargo bench --bench featureplot -- kurtogram` (its map equal to the lfilter form's to 1e-12,
+checked before timing).
+
+Run: python3 benches/peers/kurtogram.py [--n 1999 --levels 3] [--bench]
 """
+import argparse
+import time
+
 import numpy as np
-from scipy.signal import firwin, lfilter
+from scipy.signal import firwin, lfilter, upfirdn
 
 MASK = (1 << 64) - 1
 
@@ -68,6 +79,68 @@ def kurtogram(x, levels):
     return rows
 
 
+def kurtogram_fast(x, levels):
+    """The same map with upfirdn (filter and decimate in one polyphase call)."""
+    x = x - x.mean()
+    x2 = x * x
+    rows = [(0.0, [np.mean(x2 * x2) / np.mean(x2) ** 2 - 3.0])]
+    p2 = firwin(17, 1 / 8, fs=1.0)
+    p3 = firwin(25, 1 / 12, fs=1.0)
+    n2, n3 = np.arange(17), np.arange(25)
+    h = p2 * np.exp(2j * np.pi * n2 / 8)
+    g = p2 * np.exp(2j * np.pi * 3 * n2 / 8)
+    t = [p3 * np.exp(2j * np.pi * (2 * k + 1) * n3 / 12) for k in range(3)]
+
+    def fd(f, c, d):
+        return upfirdn(f, c, down=d)[: -(-len(c) // d)]
+
+    def ck(c):
+        p = c.real * c.real + c.imag * c.imag
+        return np.mean(p * p) / np.mean(p) ** 2 - 2.0
+
+    nodes = [x]
+    for k in range(levels):
+        if k + np.log2(3) <= levels:
+            thirds = []
+            for c in nodes:
+                for j in range(3):
+                    thirds.append(ck(fd(t[j], c, 3)))  # the (-1)^m flip leaves |c| alone
+            rows.append((k + np.log2(3), thirds))
+        children = []
+        for c in nodes:
+            lo = fd(h, c, 2)
+            hi = fd(g, c, 2)
+            hi[1::2] *= -1.0
+            children += [lo, hi]
+        rows.append((k + 1.0, [ck(c) for c in children]))
+        nodes = children
+    rows.sort(key=lambda r: r[0])
+    return rows
+
+
+def bench(repeat=5):
+    ref = kurtogram(test_signal(1999), 3)
+    fast = kurtogram_fast(test_signal(1999), 3)
+    for (la, a), (lb, b) in zip(ref, fast):
+        assert la == lb and np.allclose(a, b, rtol=1e-12, atol=1e-12), (la, a, b)
+    x = np.random.default_rng(7).standard_normal(480_000)
+    for levels in (3, 8):
+        best = np.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            kurtogram_fast(x, levels)
+            best = min(best, time.perf_counter() - t0)
+        print(f"peer kurtogram, 10 s at 48000 Hz, {levels} levels: {best * 1e3:.1f} ms (best of {repeat})")
+
+
 if __name__ == "__main__":
-    for level, values in kurtogram(test_signal(), 4):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=4096)
+    ap.add_argument("--levels", type=int, default=4)
+    ap.add_argument("--bench", action="store_true")
+    a = ap.parse_args()
+    if a.bench:
+        bench()
+        raise SystemExit
+    for level, values in kurtogram(test_signal(a.n), a.levels):
         print(f"{level:.6f}: " + ", ".join(f"{v:.17e}" for v in values))

@@ -1,7 +1,8 @@
 //! The fast kurtogram against its independent NumPy/SciPy peer, `benches/peers/kurtogram.py`
 //! (SciPy 1.17.1 `firwin` prototypes and `lfilter`, written from the definition in the
 //! module documentation of `featureplot::methods::kurtogram`): the whole map of the same
-//! test signal, K = 4, equal to 1e-10.
+//! test signal, K = 4, and of a length that no split divides (N = 1999, K = 3), equal to
+//! 1e-10.
 
 #![allow(clippy::excessive_precision)] // the peer's 17 digits, kept as printed
 
@@ -95,6 +96,57 @@ const PEER: &[(f64, &[f64])] = &[
     ),
 ];
 
+/// The peer's map of the test signal of N = 1999 samples (`--n 1999 --levels 3`): a length
+/// that neither split divides, so that every node has a partial last block and tail.
+const PEER_ODD: &[(f64, &[f64])] = &[
+    (0.000000, &[4.83068095653943530e+00]),
+    (
+        1.000000,
+        &[1.01680092868478056e+00, 2.92442586970333629e+00],
+    ),
+    (
+        1.584963,
+        &[
+            2.84757160145089117e-01,
+            3.13441772462761215e+00,
+            1.43749804153804606e+00,
+        ],
+    ),
+    (
+        2.000000,
+        &[
+            1.60369530402571847e-01,
+            4.61536035696364699e-01,
+            3.18828536142925145e+00,
+            5.15195496520926000e-01,
+        ],
+    ),
+    (
+        2.584963,
+        &[
+            1.89390607335818917e-01,
+            5.22981499368935232e-02,
+            4.59538722403608269e-01,
+            2.52064328535083426e+00,
+            8.97453610089424370e-01,
+            2.97421042758530429e-01,
+        ],
+    ),
+    (
+        3.000000,
+        &[
+            4.31503449186507737e-01,
+            -8.33219773065574376e-02,
+            -4.97759850640779877e-02,
+            2.95400566183845914e-01,
+            1.72238732058107757e+00,
+            1.39788665949081725e+00,
+            1.66120199242540068e-01,
+            1.83983735591719544e-02,
+        ],
+    ),
+];
+
 /// The peer's test signal: LCG noise in [−0.5, 0.5) with a decaying burst at 0.3 cycle per
 /// sample every 97 samples.
 fn test_signal(n: usize) -> Vec<f64> {
@@ -117,11 +169,9 @@ fn test_signal(n: usize) -> Vec<f64> {
     x
 }
 
-#[test]
-fn map_equals_the_scipy_peer() {
-    let k = kurtogram(&test_signal(4096), 12_000.0, 4).unwrap();
-    assert_eq!(k.levels.len(), PEER.len());
-    for (row, (level, values)) in k.levels.iter().zip(PEER) {
+fn assert_map_equals(k: &kurtogram::Kurtogram, peer: &[(f64, &[f64])]) {
+    assert_eq!(k.levels.len(), peer.len());
+    for (row, (level, values)) in k.levels.iter().zip(peer) {
         assert!(
             (row.level - level).abs() < 1e-5,
             "level {} vs {level}",
@@ -135,9 +185,21 @@ fn map_equals_the_scipy_peer() {
             );
         }
     }
+}
+
+#[test]
+fn map_equals_the_scipy_peer() {
+    let k = kurtogram(&test_signal(4096), 12_000.0, 4).unwrap();
+    assert_map_equals(&k, PEER);
     // The band widths: f_s / 2^(level + 1).
     for row in &k.levels {
         let want = 6_000.0 / 2f64.powf(row.level);
         assert!((row.bandwidth_hz - want).abs() < 1e-6 * want, "{row:?}");
     }
+}
+
+#[test]
+fn map_of_a_length_no_split_divides_equals_the_scipy_peer() {
+    let k = kurtogram(&test_signal(1999), 12_000.0, 3).unwrap();
+    assert_map_equals(&k, PEER_ODD);
 }

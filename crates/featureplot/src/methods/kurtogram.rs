@@ -146,76 +146,211 @@ fn prototype(taps: usize, fc: f64) -> Vec<f64> {
     h
 }
 
-fn modulated(p: &[f64], cycles_per_sample: f64) -> Vec<Complex64> {
-    p.iter()
-        .enumerate()
-        .map(|(n, &v)| {
-            Complex64::from_polar(v, 2.0 * std::f64::consts::PI * cycles_per_sample * n as f64)
-        })
-        .collect()
-}
-
-/// The filters of the tree.
+/// The prototypes of the tree's filters: p₂ (the binary split) and p₃ (the ternary one).
 struct Bank {
-    low: Vec<Complex64>,
-    high: Vec<Complex64>,
-    third: [Vec<Complex64>; 3],
+    binary: Vec<f64>,
+    ternary: Vec<f64>,
 }
 
 impl Bank {
     fn new() -> Self {
-        let p2 = prototype(BINARY_TAPS, 1.0 / 8.0);
-        let p3 = prototype(TERNARY_TAPS, 1.0 / 12.0);
         Self {
-            low: modulated(&p2, 1.0 / 8.0),
-            high: modulated(&p2, 3.0 / 8.0),
-            third: [
-                modulated(&p3, 1.0 / 12.0),
-                modulated(&p3, 3.0 / 12.0),
-                modulated(&p3, 5.0 / 12.0),
-            ],
+            binary: prototype(BINARY_TAPS, 1.0 / 8.0),
+            ternary: prototype(TERNARY_TAPS, 1.0 / 12.0),
         }
     }
 }
 
-/// Causal FIR filtering followed by decimation by `factor`: out\[m\] = Σ_k f\[k\] x\[mD − k\],
-/// multiplied by (−1)^m when `flip`.
-fn filter_decimate(x: &[Complex64], f: &[Complex64], factor: usize, flip: bool) -> Vec<Complex64> {
-    let out_len = x.len().div_ceil(factor);
-    let mut out = Vec::with_capacity(out_len);
-    for m in 0..out_len {
-        let n = m * factor;
-        let kmax = f.len().min(n + 1);
-        let mut acc = Complex64::new(0.0, 0.0);
-        for k in 0..kmax {
-            acc += f[k] * x[n - k];
-        }
-        if flip && m % 2 == 1 {
-            acc = -acc;
-        }
-        out.push(acc);
-    }
-    out
+/// A node of the tree: a complex signal as separate real and imaginary parts (so that the
+/// filter loops below run over contiguous arrays of reals, which the compiler vectorises),
+/// `real` when the imaginary part is known to be zero (the root).
+struct Node {
+    re: Vec<f64>,
+    im: Vec<f64>,
+    real: bool,
 }
 
-/// Kurtosis of a complex envelope, E|c|⁴/(E|c|²)² − 2 (0 for a zero signal).
-pub fn complex_kurtosis(c: &[Complex64]) -> f64 {
-    if c.is_empty() {
+impl Node {
+    fn len(&self) -> usize {
+        self.re.len()
+    }
+
+    /// Kurtosis of the node's complex envelope, as [`complex_kurtosis`].
+    fn kurtosis(&self) -> f64 {
+        let (mut m2, mut m4) = (0.0, 0.0);
+        let mut add = |p: f64| {
+            m2 += p;
+            m4 += p * p;
+        };
+        if self.real {
+            self.re.iter().for_each(|&a| add(a * a));
+        } else {
+            for (&a, &b) in self.re.iter().zip(&self.im) {
+                add(a * a + b * b);
+            }
+        }
+        moments_kurtosis(self.len(), m2, m4)
+    }
+}
+
+/// The D polyphase components of a node, x_p\[i\] = x\[iD + p\], p = 0..D (the imaginary
+/// parts empty for a real node).
+struct Phases<'a> {
+    node: &'a Node,
+    factor: usize,
+    parts: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl<'a> Phases<'a> {
+    fn new(node: &'a Node, factor: usize) -> Self {
+        let split = |v: &[f64]| -> Vec<Vec<f64>> {
+            (0..factor)
+                .map(|p| {
+                    let len = (v.len() + factor - 1 - p) / factor;
+                    let mut part = vec![0.0; len];
+                    for (i, o) in part.iter_mut().enumerate() {
+                        *o = v[i * factor + p];
+                    }
+                    part
+                })
+                .collect()
+        };
+        let re = split(&node.re);
+        let im = if node.real {
+            vec![Vec::new(); factor]
+        } else {
+            split(&node.im)
+        };
+        Self {
+            node,
+            factor,
+            parts: re.into_iter().zip(im).collect(),
+        }
+    }
+
+    /// The D children of the node: each filtered by f_j\[n\] = p\[n\]·e^{j2π(2j+1)n/(4D)},
+    /// j = 0..D (causal: y\[n\] = Σ_k f_j\[k\] x\[n − k\], zero before the start), decimated by
+    /// D (keeping samples 0, D, 2D, …), and multiplied by (−1)^m when j = 1 (see the module
+    /// documentation).
+    ///
+    /// Computed without forming the D complex filters: with H = 2D, e^{j2π(2j+1)(n+H)/(4D)} =
+    /// −e^{j2π(2j+1)n/(4D)}, so y_j\[m\] = Σ_{r<H} e^{j2π(2j+1)r/(4D)} v_r\[m\] with
+    /// v_r\[m\] = Σ_{n ≡ r (mod H)} (−1)^{⌊n/H⌋} p\[n\] x\[mD − n\], filters with real taps
+    /// that all children share (about half the multiplications of the direct form). Only the
+    /// kept outputs are computed: x\[mD − n\] = x_q\[m − s\] for the phase q = (−n) mod D and
+    /// s = (n + q)/D, so every tap adds a contiguous run of one phase to a contiguous run of
+    /// v_r (loops over arrays of reals, which the compiler vectorises), a block of outputs
+    /// at a time so that the v_r stay in the L1 cache.
+    fn split(&self, proto: &[f64]) -> Vec<Node> {
+        const BLOCK: usize = 256;
+        let d = self.factor;
+        let h = 2 * d;
+        let real = self.node.real;
+        let out_len = self.node.len().div_ceil(d);
+        // Each tap's phase, shift, residue and signed coefficient.
+        let taps: Vec<(usize, usize, usize, f64)> = proto
+            .iter()
+            .enumerate()
+            .map(|(n, &c)| {
+                let q = (d - n % d) % d;
+                let sign = if (n / h) % 2 == 0 { 1.0 } else { -1.0 };
+                (q, (n + q) / d, n % h, sign * c)
+            })
+            .collect();
+        let rotation: Vec<Vec<(f64, f64)>> = (0..d)
+            .map(|j| {
+                (0..h)
+                    .map(|r| {
+                        let z = Complex64::from_polar(
+                            1.0,
+                            2.0 * std::f64::consts::PI * ((2 * j + 1) * r) as f64 / (4 * d) as f64,
+                        );
+                        (z.re, z.im)
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut children: Vec<Node> = (0..d)
+            .map(|_| Node {
+                re: vec![0.0; out_len],
+                im: vec![0.0; out_len],
+                real: false,
+            })
+            .collect();
+        let (mut vr, mut vi) = (vec![0.0; h * BLOCK], vec![0.0; h * BLOCK]);
+        for start in (0..out_len).step_by(BLOCK) {
+            let end = (start + BLOCK).min(out_len);
+            let len = end - start;
+            vr.fill(0.0);
+            vi.fill(0.0);
+            for &(q, s, r, c) in &taps {
+                let lo = start.max(s);
+                if lo >= end {
+                    continue;
+                }
+                let at = r * BLOCK + (lo - start)..r * BLOCK + len;
+                let (xr, xi) = &self.parts[q];
+                for (o, &a) in vr[at.clone()].iter_mut().zip(&xr[lo - s..end - s]) {
+                    *o += c * a;
+                }
+                if !real {
+                    for (o, &b) in vi[at].iter_mut().zip(&xi[lo - s..end - s]) {
+                        *o += c * b;
+                    }
+                }
+            }
+            for (child, rot) in children.iter_mut().zip(&rotation) {
+                let (yr, yi) = (&mut child.re[start..end], &mut child.im[start..end]);
+                for (r, &(cr, ci)) in rot.iter().enumerate() {
+                    let ar = &vr[r * BLOCK..r * BLOCK + len];
+                    if real {
+                        for ((o_re, o_im), &a) in yr.iter_mut().zip(yi.iter_mut()).zip(ar) {
+                            *o_re += cr * a;
+                            *o_im += ci * a;
+                        }
+                    } else {
+                        let ai = &vi[r * BLOCK..r * BLOCK + len];
+                        for (((o_re, o_im), &a), &b) in
+                            yr.iter_mut().zip(yi.iter_mut()).zip(ar).zip(ai)
+                        {
+                            *o_re += cr * a - ci * b;
+                            *o_im += cr * b + ci * a;
+                        }
+                    }
+                }
+            }
+        }
+        let middle = &mut children[1];
+        for m in (1..out_len).step_by(2) {
+            middle.re[m] = -middle.re[m];
+            middle.im[m] = -middle.im[m];
+        }
+        children
+    }
+}
+
+fn moments_kurtosis(len: usize, m2: f64, m4: f64) -> f64 {
+    if len == 0 {
         return 0.0;
     }
-    let (mut m2, mut m4) = (0.0, 0.0);
-    for v in c {
-        let p = v.norm_sqr();
-        m2 += p;
-        m4 += p * p;
-    }
-    let n = c.len() as f64;
+    let n = len as f64;
     let (m2, m4) = (m2 / n, m4 / n);
     if m2 > 0.0 {
         m4 / (m2 * m2) - 2.0
     } else {
         0.0
     }
+}
+
+/// Kurtosis of a complex envelope, E|c|⁴/(E|c|²)² − 2 (0 for a zero signal).
+pub fn complex_kurtosis(c: &[Complex64]) -> f64 {
+    let (mut m2, mut m4) = (0.0, 0.0);
+    for v in c {
+        let p = v.norm_sqr();
+        m2 += p;
+        m4 += p * p;
+    }
+    moments_kurtosis(c.len(), m2, m4)
 }
 
 /// The fast kurtogram of `signal` sampled at `fs` up to level `levels` (see the module
@@ -255,27 +390,24 @@ pub fn kurtogram(signal: &[f64], fs: f64, levels: usize) -> Result<Kurtogram, Fe
         bandwidth_hz: nyquist,
         kurtosis: vec![k0],
     }];
-    let mut nodes: Vec<Vec<Complex64>> = vec![x.iter().map(|&v| Complex64::new(v, 0.0)).collect()];
+    let mut nodes = vec![Node {
+        im: Vec::new(),
+        re: x,
+        real: true,
+    }];
     for k in 0..levels {
         // Binary split: level k + 1.
-        let children: Vec<Vec<Complex64>> = nodes
+        let children: Vec<Node> = nodes
             .iter()
-            .flat_map(|c| {
-                [
-                    filter_decimate(c, &bank.low, 2, false),
-                    filter_decimate(c, &bank.high, 2, true),
-                ]
-            })
+            .flat_map(|c| Phases::new(c, 2).split(&bank.binary))
             .collect();
         // Ternary split of level k: level k + log2(3), while it stays within the depth.
         let third_level = k as f64 + 3f64.log2();
         if third_level <= levels as f64 {
             let thirds: Vec<f64> = nodes
                 .iter()
-                .flat_map(|c| {
-                    let third = &bank.third;
-                    (0..3).map(move |j| complex_kurtosis(&filter_decimate(c, &third[j], 3, j == 1)))
-                })
+                .flat_map(|c| Phases::new(c, 3).split(&bank.ternary))
+                .map(|child| child.kurtosis())
                 .collect();
             rows.push(KurtogramLevel {
                 level: third_level,
@@ -287,7 +419,7 @@ pub fn kurtogram(signal: &[f64], fs: f64, levels: usize) -> Result<Kurtogram, Fe
         rows.push(KurtogramLevel {
             level: (k + 1) as f64,
             bandwidth_hz: nyquist / binary_count as f64,
-            kurtosis: children.iter().map(|c| complex_kurtosis(c)).collect(),
+            kurtosis: children.iter().map(Node::kurtosis).collect(),
         });
         nodes = children;
     }
