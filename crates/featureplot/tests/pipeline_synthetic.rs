@@ -213,3 +213,45 @@ fn outer_race_faults_of_a_6203_are_not_ball_faults() {
     }
     assert!(wrong.is_empty(), "{wrong:?}");
 }
+
+#[test]
+fn other_rigs_sampling_rates_and_resonances() {
+    // Public rigs other than the one the subset comes from sample at other rates (the IMS
+    // rig at 20.48 kHz, acquisition cards at 25.6 and 51.2 kHz, the MFPT set at 48.828 and
+    // 97.656 kHz) and ring other resonances: every fault and the healthy machine, with the
+    // MFPT rig's 8 rollers of 0.235 in on 1.245 in and the IMS rig's Rexnord ZA-2115 (16
+    // rollers of 0.331 in on 2.815 in at 15.17°), the resonance at 10 % and 30 % of the
+    // sampling rate, shaft harmonics, the nominal speed 1 % off.
+    let mfpt = BearingKinematics::from_mm(8, 5.969, 31.623, 0.0).unwrap();
+    let ims = BearingKinematics::from_mm(16, 8.407, 71.501, 15.17).unwrap();
+    let mut wrong = Vec::new();
+    for (bearing, shaft, fs) in [
+        (mfpt, 25.0, 97_656.0),
+        (ims, 33.33, 20_480.0),
+        (mfpt, 25.0, 25_600.0),
+    ] {
+        for (resonance, fault, want) in [
+            (0.1, None, Verdict::Healthy),
+            (0.1, Some(FaultKind::InnerRace), Verdict::InnerRace),
+            (0.3, Some(FaultKind::InnerRace), Verdict::InnerRace),
+            (0.1, Some(FaultKind::OuterRace), Verdict::OuterRace),
+            (0.3, Some(FaultKind::OuterRace), Verdict::OuterRace),
+            (0.1, Some(FaultKind::Ball), Verdict::Ball),
+        ] {
+            let mut s = SyntheticBearing::new(bearing, shaft, fs, 1.0).with_seed(3);
+            s.resonance_hz = resonance * fs;
+            s.shaft_harmonics = vec![0.3, 0.15, 0.05, 0.05];
+            if let Some(kind) = fault {
+                s = s.with_fault(kind, 1.0);
+            }
+            let x = s.generate().unwrap();
+            let r = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft * 1.01))
+                .run(&x, fs)
+                .unwrap();
+            if r.verdict() != want {
+                wrong.push((fs, resonance, fault, r.verdict(), r.decision.margin));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:?}");
+}
