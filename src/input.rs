@@ -494,8 +494,8 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
         .map_err(|e| unsupported(format!("not a readable .mat file (truncated?): {e}")))?;
     if mat.arrays().is_empty() {
         return Err(unsupported(
-            "holds no numeric array (truncated, or only structs / cell arrays, which are not \
-             read: save the signal as a plain numeric variable)"
+            "holds no numeric array (truncated, or only cell arrays or text, which are not \
+             read: save the signal as a numeric variable or a struct's numeric field)"
                 .into(),
         ));
     }
@@ -522,9 +522,22 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
                 .copied()
                 .filter(|a| stored_speed(&mat, a.name()).is_some())
                 .collect();
-            match (mat.arrays().len(), de.as_slice(), with_speed.as_slice()) {
-                (1, _, _) => &mat.arrays()[0],
-                (_, [a], _) | (_, _, [a]) => a,
+            // Else the only vector: the others are scalars that describe it (`fs`, a
+            // speed; MFPT's `bearing.sr`, `bearing.rate`, `bearing.load`).
+            let vectors: Vec<_> = mat
+                .arrays()
+                .iter()
+                .filter(|a| a.size().iter().product::<usize>() > 1)
+                .collect();
+            match (
+                mat.arrays().len(),
+                de.as_slice(),
+                with_speed.as_slice(),
+                vectors.as_slice(),
+            ) {
+                (1, _, _, _) => &mat.arrays()[0],
+                (_, [a], _, _) | (_, _, [a], _) => a,
+                (_, [], [], [a]) => a,
                 _ => {
                     return Err(InputError::AmbiguousVariable {
                         path: path.to_path_buf(),
@@ -558,9 +571,36 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
     let samples = real_values(array.data());
     Ok(Recording {
         samples,
-        sampling_hz: None,
+        sampling_hz: sibling_scalar(&mat, array.name(), SAMPLING_RATE_NAMES).map(|(_, v)| v),
         stored_speed: stored_speed(&mat, array.name()),
     })
+}
+
+/// Names under which a file stores its sampling rate (Hz) beside the samples, in the same
+/// struct or at the top level: `fs` as MATLAB users save it, `sr` as the MFPT data set.
+const SAMPLING_RATE_NAMES: &[&str] = &["fs", "Fs", "FS", "sr", "sample_rate", "sampling_rate"];
+
+/// A positive finite scalar stored beside variable `name` (in the same struct, or at the top
+/// level for a top-level variable) under one of `names`: (its full name, its value).
+fn sibling_scalar(mat: &matfile::MatFile, name: &str, names: &[&str]) -> Option<(String, f64)> {
+    let parent = name.rfind('.').map(|i| &name[..=i]).unwrap_or("");
+    names.iter().find_map(|n| {
+        let full = format!("{parent}{n}");
+        scalar(mat, &full).map(|v| (full, v))
+    })
+}
+
+/// The value of variable `name` when it is a positive finite scalar of any numeric class.
+fn scalar(mat: &matfile::MatFile, name: &str) -> Option<f64> {
+    let array = mat.find_by_name(name)?;
+    // A scalar (checked before converting: a long variable of that name is no scalar).
+    if array.size().iter().product::<usize>() != 1 {
+        return None;
+    }
+    let &[v] = real_values(array.data()).as_slice() else {
+        return None;
+    };
+    (v.is_finite() && v > 0.0).then_some(v)
 }
 
 /// The real parts of a numeric array, as f64.
@@ -580,21 +620,25 @@ fn real_values(data: &matfile::NumericData) -> Vec<f64> {
     }
 }
 
-/// The shaft speed stored for the record of variable `name`, the CWRU files' convention: the
-/// record's prefix (`X105` of `X105_DE_time`) followed by `RPM`, a positive finite scalar
-/// of any numeric class.
+/// The shaft speed stored for the record of variable `name`: the CWRU files' convention,
+/// the record's prefix (`X105` of `X105_DE_time`) followed by `RPM`; else a sibling `rpm` or
+/// `RPM` (rpm) or `rate` (Hz: the MFPT data set's `bearing.rate` beside `bearing.gs`). A
+/// positive finite scalar of any numeric class.
 fn stored_speed(mat: &matfile::MatFile, name: &str) -> Option<StoredSpeed> {
-    let (prefix, _) = name.split_once('_')?;
-    let variable = format!("{prefix}RPM");
-    let array = mat.find_by_name(&variable)?;
-    // A scalar (checked before converting: a long variable of that name is no speed).
-    if array.size().iter().product::<usize>() != 1 {
-        return None;
-    }
-    let &[rpm] = real_values(array.data()).as_slice() else {
-        return None;
-    };
-    (rpm.is_finite() && rpm > 0.0).then_some(StoredSpeed { variable, rpm })
+    let cwru = name.split_once('_').and_then(|(prefix, _)| {
+        let variable = format!("{prefix}RPM");
+        scalar(mat, &variable).map(|rpm| StoredSpeed { variable, rpm })
+    });
+    cwru.or_else(|| {
+        sibling_scalar(mat, name, &["rpm", "RPM"])
+            .map(|(variable, rpm)| StoredSpeed { variable, rpm })
+    })
+    .or_else(|| {
+        sibling_scalar(mat, name, &["rate"]).map(|(variable, hz)| StoredSpeed {
+            variable,
+            rpm: 60.0 * hz,
+        })
+    })
 }
 
 /// One row of the CWRU subset's `manifest.csv`.

@@ -161,7 +161,7 @@ fn mat_files_that_are_not_a_recording() {
     let cases = [
         (fixture("matrix.mat"), "variable 'X' is a 20 × 20 array"),
         (fixture("complex.mat"), "variable 'X' is complex"),
-        (fixture("struct_only.mat"), "holds no numeric array"),
+        (fixture("text_only.mat"), "holds no numeric array"),
     ];
     for (path, needle) in &cases {
         let mut args = vec!["diagnose", path.as_str()];
@@ -250,6 +250,79 @@ fn the_speed_a_mat_file_stores_is_used_when_none_is_given() {
         ["--variable", "X098_DE_time"],
         "two_records_no_rpm.mat stores no shaft speed; give it with --shaft-hz or --rpm",
     );
+}
+
+#[test]
+fn struct_fields_are_read_by_their_path() {
+    // tests/fixtures/make_fixtures.py: the MFPT data set's layout, a struct `bearing` with the
+    // samples `gs` (two_vars.mat's), the sampling rate `sr` = 3000 Hz, the shaft `rate` =
+    // 29.95 Hz and the `load`: read without --variable, --fs or a speed.
+    let path = fixture("mfpt_like.mat");
+    let (code, out, err) = machdiag(&["diagnose", &path, "--bearing", "skf-6205", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["samples"], 1500);
+    assert_eq!(v["sampling_hz"], 3000.0);
+    assert_eq!(v["speed"]["stored_in_file"]["variable"], "bearing.rate");
+    let rpm = v["speed"]["stored_in_file"]["rpm"].as_f64().unwrap();
+    assert!((rpm - 1797.0).abs() < 1e-9, "{rpm}");
+    // The same samples and speed as two_vars.mat's X105_DE_time and X105RPM: the same
+    // diagnosis.
+    let w = diagnose_fixture("two_vars.mat", &[]);
+    assert_eq!(v["verdict"], w["verdict"]);
+    assert_eq!(v["margin"], w["margin"]);
+    // struct_only.mat: bearing.gs with its bearing.sr, no speed stored; read (its 200
+    // samples are then too few for a diagnosis, and the rate came from the file: no --fs).
+    let path = fixture("struct_only.mat");
+    assert_fails(
+        &["diagnose", &path, "--bearing", "skf-6205", "--rpm", "1797"],
+        "signal has 200 samples, at least 256 are needed",
+    );
+    // A compressed struct whose field Y is a 1 × 2 struct array: its elements by MATLAB's
+    // 1-based index; two vectors are ambiguous and the error names them by path (the text
+    // fields are left out, and so is a column nested deeper than MAX_STRUCT_DEPTH).
+    let v = diagnose_fixture(
+        "struct_array.mat",
+        &["--variable", "rec.Y(2).Data", "--rpm", "1797"],
+    );
+    assert_eq!(v["samples"], 1500);
+    let v = diagnose_fixture(
+        "struct_array.mat",
+        &["--variable", "rec.Y(1).Data", "--rpm", "1797"],
+    );
+    assert_eq!(v["samples"], 500);
+    let path = fixture("struct_array.mat");
+    assert_fails(
+        &[
+            "diagnose",
+            &path,
+            "--fs",
+            "3000",
+            "--rpm",
+            "1797",
+            "--bearing",
+            "skf-6205",
+        ],
+        "holds several variables (rec.Y(1).Data, rec.Y(2).Data); choose one with --variable",
+    );
+    // A vector with `fs` beside it at the top level, as MATLAB users save a recording.
+    let path = fixture("top_level_fs.mat");
+    let (code, out, err) = machdiag(&[
+        "diagnose",
+        &path,
+        "--bearing",
+        "skf-6205",
+        "--rpm",
+        "1797",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(
+        (v["samples"].as_u64(), v["sampling_hz"].as_f64()),
+        (Some(1500), Some(3000.0))
+    );
+    assert_eq!(v["margin"], w["margin"]);
 }
 
 #[test]

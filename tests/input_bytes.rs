@@ -109,6 +109,20 @@ proptest! {
     }
 
     #[test]
+    fn struct_mat_near_valid(bytes in near_bytes(std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mfpt_like.mat"),
+    ).expect("fixture"))) {
+        check(&bytes, Format::Mat);
+    }
+
+    #[test]
+    fn compressed_struct_array_mat_near_valid(bytes in near_bytes(std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/struct_array.mat"),
+    ).expect("fixture"))) {
+        check(&bytes, Format::Mat);
+    }
+
+    #[test]
     fn raw_keeps_every_sample(bytes in near(Format::F32)) {
         match read_bytes(&bytes, Path::new("p"), Format::F32, &Selection::default()) {
             Ok(r) => prop_assert_eq!(r.samples.len() * 4, bytes.len()),
@@ -146,4 +160,16 @@ fn latin1_csv_reads_with_its_header() {
     };
     let r = read_bytes(&bytes, Path::new("l.csv"), Format::Csv, &selection).expect("Latin-1");
     assert_eq!(r.samples, vec![0.5, 2.0]);
+}
+
+#[test]
+fn a_struct_cut_anywhere_is_an_error_or_a_recording() {
+    // Every prefix of the uncompressed MFPT-like file (the struct's tags, its field names,
+    // each field's header and data cut in turn).
+    let whole =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mfpt_like.mat"))
+            .expect("fixture");
+    for end in 0..whole.len() {
+        check(&whole[..end], Format::Mat);
+    }
 }

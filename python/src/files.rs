@@ -12,13 +12,16 @@ use crate::arrays::value_error;
 /// Reads a recording as the command line does: CSV (any of its dialects: `,` `;` tab or
 /// space separators, decimal commas, a header; `column` by 0-based index or header name,
 /// default the last), WAV (`channel`, its own rate), MATLAB v5 .mat (`variable`, default the
-/// only one or the `*_DE_time` one), raw little-endian float32/float64 (`.f32`, `.f64`).
+/// only one, the `*_DE_time` one or the only vector; a struct's field by its path,
+/// `bearing.gs`; the rate from an `fs` or `sr` scalar beside it), raw little-endian
+/// float32/float64 (`.f32`, `.f64`).
 /// `format` (`csv`, `wav`, `mat`, `f32`, `f64`) overrides the extension.
 ///
 /// Returns `(samples, fs)`: a float64 array and the sampling rate the file stores (Hz), or
 /// None when it stores none (give it to `diagnose`). With `return_rpm=True`,
 /// `(samples, fs, rpm)`: also the shaft speed the file stores for the record (rpm; a .mat
-/// file's `X105RPM` beside `X105_DE_time`, the CWRU convention), or None.
+/// file's `X105RPM` beside `X105_DE_time`, the CWRU convention, or `bearing.rate` in Hz
+/// beside `bearing.gs`, the MFPT one), or None.
 #[pyfunction]
 #[pyo3(signature = (path, *, format = None, column = None, variable = None, channel = 0,
     return_rpm = false))]

@@ -101,3 +101,19 @@ def test_read_recording_as_the_command_line(tmp_path):
         machdiag.read_recording(raw, format="xls")
     with pytest.raises(ValueError, match="missing.csv"):
         machdiag.read_recording(tmp_path / "missing.csv")
+
+
+def test_read_recording_of_a_struct_mat_file(tmp_path):
+    # The MFPT data set's layout: a struct `bearing` with the samples `gs`, the sampling rate
+    # `sr` and the shaft `rate` (Hz), written by SciPy.
+    from scipy.io import savemat
+    x = np.random.default_rng(7).standard_normal(600)
+    savemat(tmp_path / "mfpt.mat", {"bearing": {"gs": x.reshape(-1, 1), "sr": 48_828.0,
+                                                "rate": 25.0, "load": 270.0}})
+    y, fs, rpm = machdiag.read_recording(tmp_path / "mfpt.mat", return_rpm=True)
+    np.testing.assert_array_equal(y, x)
+    assert fs == 48_828.0 and rpm == 1500.0
+    z, _ = machdiag.read_recording(tmp_path / "mfpt.mat", variable="bearing.gs")
+    np.testing.assert_array_equal(z, x)
+    with pytest.raises(ValueError, match="no numeric variable 'gs'.*bearing.gs"):
+        machdiag.read_recording(tmp_path / "mfpt.mat", variable="gs")

@@ -32,7 +32,8 @@ pub struct DiagnoseArgs {
     #[command(flatten)]
     pub bearing: BearingArgs,
     /// Shaft speed (Hz). Without it, --rpm or --rpm-range: the speed a .mat file stores
-    /// for its record (CWRU's X105RPM beside X105_DE_time)
+    /// for its record (CWRU's X105RPM beside X105_DE_time, MFPT's bearing.rate beside
+    /// bearing.gs)
     #[arg(long, conflicts_with = "rpm")]
     pub shaft_hz: Option<f64>,
     /// Shaft speed (rpm).

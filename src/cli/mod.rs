@@ -85,14 +85,16 @@ pub struct InputArgs {
     /// File format (default: from the extension).
     #[arg(long, value_parser = parse_format)]
     pub format: Option<Format>,
-    /// Sampling rate (Hz); required unless the file stores it (WAV).
+    /// Sampling rate (Hz); required unless the file stores it (WAV; a .mat file's fs or sr
+    /// scalar beside the samples).
     #[arg(long)]
     pub fs: Option<f64>,
     /// CSV column: 0-based index or header name (default: the last column).
     #[arg(long)]
     pub column: Option<String>,
-    /// .mat variable name, e.g. X105_DE_time (default: the only one, or the *_DE_time one; of
-    /// several, the one whose record stores its speed, X099_DE_time beside X099RPM).
+    /// .mat variable name, e.g. X105_DE_time, or a struct field's path, e.g. bearing.gs or
+    /// rec.Y(7).Data (default: the only one, or the *_DE_time one; of several, the one whose
+    /// record stores its speed, X099_DE_time beside X099RPM; else the only vector).
     #[arg(long)]
     pub variable: Option<String>,
     /// WAV channel (0-based).

@@ -6,6 +6,13 @@
 //! bound (a zlib stream of a few kB can expand to gigabytes), and keeps the crate's own
 //! diagnostics (it prints unsupported element types to standard output and zlib errors to
 //! standard error) out of the command's output.
+//!
+//! Structures, which `matfile` does not read, are flattened here: every numeric field
+//! becomes a top-level array named by its path, `bearing.gs` (the MFPT data set's layout:
+//! a struct `bearing` with the signal `gs`, the sampling rate `sr` and the shaft rate
+//! `rate`), `rec.Y(7).Data` for an element of a struct array (1-based, MATLAB's linear
+//! index), nested structs to [`MAX_STRUCT_DEPTH`] levels. Cell arrays, text and the other
+//! classes inside a struct are left out.
 
 use std::io::Read;
 
@@ -13,6 +20,18 @@ use std::io::Read;
 const MI_MATRIX: u32 = 14;
 /// Data element type of a zlib-compressed element.
 const MI_COMPRESSED: u32 = 15;
+/// Data element types of an array's subelements: name (int8), dimensions (int32), flags
+/// (uint32).
+const MI_INT8: u32 = 1;
+const MI_INT32: u32 = 5;
+const MI_UINT32: u32 = 6;
+/// Array class of a structure (the low byte of the array flags).
+const MX_STRUCT: u32 = 2;
+/// Array classes of numeric arrays: double, single, int8 … uint64.
+const MX_NUMERIC: std::ops::RangeInclusive<u32> = 6..=15;
+
+/// The deepest struct nesting flattened (deeper fields are left out).
+pub const MAX_STRUCT_DEPTH: usize = 8;
 
 /// The most bytes the arrays of one file may take once inflated (1 GiB: 1.3·10⁸ float64
 /// samples, more than the longest recording `simulate` writes).
@@ -60,9 +79,7 @@ fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, Strin
         };
         match kind {
             MI_MATRIX => {
-                out.extend_from_slice(tag);
-                out.extend_from_slice(data);
-                pad(&mut out);
+                emit_array(data, word, &mut out)?;
                 // Uncompressed elements are padded to 8 bytes.
                 at = start + size.div_ceil(8) * 8;
             }
@@ -89,8 +106,7 @@ fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, Strin
                             inflated.len() - 8
                         ));
                     }
-                    out.extend_from_slice(&inflated[..8 + inner]);
-                    pad(&mut out);
+                    emit_array(&inflated[8..8 + inner], word, &mut out)?;
                 }
                 // Compressed elements are not padded.
                 at = start + size;
@@ -99,6 +115,177 @@ fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, Strin
         }
     }
     Ok(out)
+}
+
+/// Appends the array whose element data (after its tag) is `data`: as it is, or, for a
+/// struct, its numeric fields as arrays of their own.
+fn emit_array(
+    data: &[u8],
+    word: impl Fn(&[u8]) -> u32 + Copy,
+    out: &mut Vec<u8>,
+) -> Result<(), String> {
+    match array_head(data, word) {
+        Ok(head) if head.class == MX_STRUCT => {
+            let name = String::from_utf8_lossy(head.name).into_owned();
+            flatten_struct(data, &head, &name, 0, word, out)
+        }
+        // Any other array goes to `matfile` as it is (which reads it or says why not).
+        _ => {
+            push_element(out, MI_MATRIX, word, &[data]);
+            Ok(())
+        }
+    }
+}
+
+/// The leading subelements of an array: its class, dimensions and name, and where the rest
+/// of its data starts.
+struct ArrayHead<'a> {
+    class: u32,
+    dims: Vec<usize>,
+    /// Offset of the name subelement.
+    name_at: usize,
+    name: &'a [u8],
+    /// Offset of the first subelement after the name.
+    rest_at: usize,
+}
+
+fn array_head(data: &[u8], word: impl Fn(&[u8]) -> u32 + Copy) -> Result<ArrayHead<'_>, String> {
+    let malformed = || "a variable's header is malformed (truncated?)".to_string();
+    let (kind, flags, at) = subelement(data, 0, word)?;
+    if kind != MI_UINT32 || flags.len() < 8 {
+        return Err(malformed());
+    }
+    let (kind, dims, name_at) = subelement(data, at, word)?;
+    if kind != MI_INT32 || dims.len() % 4 != 0 {
+        return Err(malformed());
+    }
+    let (kind, name, rest_at) = subelement(data, name_at, word)?;
+    if kind != MI_INT8 {
+        return Err(malformed());
+    }
+    Ok(ArrayHead {
+        class: word(&flags[..4]) & 0xff,
+        dims: dims.chunks_exact(4).map(|c| word(c) as usize).collect(),
+        name_at,
+        name,
+        rest_at,
+    })
+}
+
+/// One subelement at `at`: (type, data, offset of the next one). Handles the small data
+/// element format (type and size in the first word's halves, up to 4 bytes of data in the
+/// tag itself).
+fn subelement(
+    buf: &[u8],
+    at: usize,
+    word: impl Fn(&[u8]) -> u32,
+) -> Result<(u32, &[u8], usize), String> {
+    let truncated = || format!("a variable is truncated at byte {at} of its data");
+    let tag = buf.get(at..at + 8).ok_or_else(truncated)?;
+    let first = word(&tag[..4]);
+    if first >> 16 != 0 {
+        let size = (first >> 16) as usize;
+        if size > 4 {
+            return Err(format!("a variable has a malformed element at byte {at}"));
+        }
+        return Ok((first & 0xffff, &tag[4..4 + size], at + 8));
+    }
+    let size = word(&tag[4..]) as usize;
+    let start = at + 8;
+    let data = start
+        .checked_add(size)
+        .and_then(|end| buf.get(start..end))
+        .ok_or_else(truncated)?;
+    Ok((first, data, start + size.div_ceil(8) * 8))
+}
+
+/// Appends the numeric fields of the struct whose array data is `data` as top-level arrays
+/// named `name.field` (`name(i).field` for element i of a struct array).
+fn flatten_struct(
+    data: &[u8],
+    head: &ArrayHead<'_>,
+    name: &str,
+    depth: usize,
+    word: impl Fn(&[u8]) -> u32 + Copy,
+    out: &mut Vec<u8>,
+) -> Result<(), String> {
+    if depth >= MAX_STRUCT_DEPTH {
+        return Ok(());
+    }
+    let (_, length, at) = subelement(data, head.rest_at, word)?;
+    let length = length.get(..4).map_or(0, |b| word(b) as usize);
+    let (_, names, mut at) = subelement(data, at, word)?;
+    // No fields, no data (and no loop over a struct array's declared elements: every
+    // element's fields are read from the data, so their number is bounded by its length).
+    if length == 0 || names.is_empty() {
+        return Ok(());
+    }
+    let fields: Vec<String> = names
+        .chunks(length)
+        .map(|c| {
+            let end = c.iter().position(|&b| b == 0).unwrap_or(c.len());
+            String::from_utf8_lossy(&c[..end]).into_owned()
+        })
+        .collect();
+    let count = head
+        .dims
+        .iter()
+        .try_fold(1usize, |n, &d| n.checked_mul(d))
+        .ok_or_else(|| format!("struct '{name}' declares too many elements"))?;
+    for i in 0..count {
+        for field in &fields {
+            let (kind, value, next) = subelement(data, at, word)?;
+            at = next;
+            if kind != MI_MATRIX || value.is_empty() {
+                continue;
+            }
+            let path = if count == 1 {
+                format!("{name}.{field}")
+            } else {
+                format!("{name}({}).{field}", i + 1)
+            };
+            let child = array_head(value, word)?;
+            if child.class == MX_STRUCT {
+                flatten_struct(value, &child, &path, depth + 1, word, out)?;
+            } else if MX_NUMERIC.contains(&child.class) {
+                // The field's array under its path's name: flags and dimensions, the new
+                // name, then its data as stored.
+                let mut name_element = Vec::new();
+                push_element(&mut name_element, MI_INT8, word, &[path.as_bytes()]);
+                push_element(
+                    out,
+                    MI_MATRIX,
+                    word,
+                    &[
+                        &value[..child.name_at],
+                        &name_element,
+                        &value[child.rest_at..],
+                    ],
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Appends a data element of type `kind` whose data is the concatenation of `parts`,
+/// padded to 8 bytes, in the file's byte order (`word` tells it: it reads 1 as 1).
+fn push_element(out: &mut Vec<u8>, kind: u32, word: impl Fn(&[u8]) -> u32, parts: &[&[u8]]) {
+    let little = word(&1u32.to_le_bytes()) == 1;
+    let bytes = |v: u32| {
+        if little {
+            v.to_le_bytes()
+        } else {
+            v.to_be_bytes()
+        }
+    };
+    let size: usize = parts.iter().map(|p| p.len()).sum();
+    out.extend_from_slice(&bytes(kind));
+    out.extend_from_slice(&bytes(size as u32));
+    for p in parts {
+        out.extend_from_slice(p);
+    }
+    pad(out);
 }
 
 fn pad(out: &mut Vec<u8>) {
@@ -162,5 +349,119 @@ mod tests {
         assert!(e.contains("endianness"), "{e}");
         let e = uncompressed_arrays(&header()[..127]).unwrap_err();
         assert!(e.contains("endianness"), "{e}");
+    }
+
+    /// A v5 file in either byte order holding struct `s` (dimensions `dims`, fields `names`)
+    /// whose every element has the field arrays `fields` (each a double column).
+    fn struct_file(little: bool, dims: [u32; 2], names: &[&str], fields: &[Vec<f64>]) -> Vec<u8> {
+        let w = |v: u32| {
+            if little {
+                v.to_le_bytes()
+            } else {
+                v.to_be_bytes()
+            }
+        };
+        let el = |kind: u32, data: &[u8]| {
+            let mut e = w(kind).to_vec();
+            e.extend_from_slice(&w(data.len() as u32));
+            e.extend_from_slice(data);
+            while e.len() % 8 != 0 {
+                e.push(0);
+            }
+            e
+        };
+        let head = |class: u32, d: [u32; 2], name: &str| {
+            let mut h = el(MI_UINT32, &[w(class), w(0)].concat());
+            h.extend(el(MI_INT32, &[w(d[0]), w(d[1])].concat()));
+            h.extend(el(MI_INT8, name.as_bytes()));
+            h
+        };
+        let column = |v: &[f64]| {
+            let mut a = head(6, [v.len() as u32, 1], "");
+            let bytes: Vec<u8> = v
+                .iter()
+                .flat_map(|x| {
+                    if little {
+                        x.to_le_bytes()
+                    } else {
+                        x.to_be_bytes()
+                    }
+                })
+                .collect();
+            a.extend(el(9, &bytes)); // miDOUBLE
+            el(MI_MATRIX, &a)
+        };
+        let mut body = head(MX_STRUCT, dims, "s");
+        // The field name length as a small data element (type in the low half, size 4).
+        body.extend_from_slice(&w((4 << 16) | MI_INT32));
+        body.extend_from_slice(&w(8));
+        let padded: Vec<u8> = names
+            .iter()
+            .flat_map(|n| {
+                let mut b = n.as_bytes().to_vec();
+                b.resize(8, 0);
+                b
+            })
+            .collect();
+        body.extend(el(MI_INT8, &padded));
+        let count = if fields.is_empty() {
+            0
+        } else {
+            u64::from(dims[0]) * u64::from(dims[1])
+        };
+        for _ in 0..count {
+            for f in fields {
+                body.extend(column(f));
+            }
+        }
+        let mut file = b"MATLAB 5.0 MAT-file, test".to_vec();
+        file.resize(124, b' ');
+        if little {
+            file.extend_from_slice(&[0x00, 0x01]);
+            file.extend_from_slice(b"IM");
+        } else {
+            file.extend_from_slice(&[0x01, 0x00]);
+            file.extend_from_slice(b"MI");
+        }
+        file.extend(el(MI_MATRIX, &body));
+        file
+    }
+
+    #[test]
+    fn struct_fields_become_arrays_named_by_path_in_either_byte_order() {
+        for little in [true, false] {
+            let file = struct_file(
+                little,
+                [1, 1],
+                &["gs", "sr"],
+                &[vec![1.0, -2.5, 3.0], vec![100.0]],
+            );
+            let flat = uncompressed_arrays(&file).unwrap();
+            let mat = matfile::MatFile::parse(flat.as_slice()).unwrap();
+            let names: Vec<&str> = mat.arrays().iter().map(|a| a.name()).collect();
+            assert_eq!(names, ["s.gs", "s.sr"], "little endian: {little}");
+            let gs = mat.find_by_name("s.gs").unwrap();
+            assert_eq!(gs.size(), &[3, 1]);
+            assert!(
+                matches!(gs.data(), matfile::NumericData::Double { real, .. } if real == &[1.0, -2.5, 3.0])
+            );
+            // A 1 × 2 struct array: its elements by 1-based index.
+            let file = struct_file(little, [1, 2], &["x"], &[vec![4.0, 5.0]]);
+            let mat =
+                matfile::MatFile::parse(uncompressed_arrays(&file).unwrap().as_slice()).unwrap();
+            let names: Vec<&str> = mat.arrays().iter().map(|a| a.name()).collect();
+            assert_eq!(names, ["s(1).x", "s(2).x"]);
+        }
+    }
+
+    #[test]
+    fn a_struct_that_declares_more_than_it_holds_is_refused_quickly() {
+        // 2³² × 2³² elements declared, with one field and no data: truncated, at once.
+        let mut file = struct_file(true, [u32::MAX, u32::MAX], &["x"], &[]);
+        let e = uncompressed_arrays(&file).unwrap_err();
+        assert!(e.contains("truncated"), "{e}");
+        // With no fields, nothing to read.
+        file = struct_file(true, [u32::MAX, u32::MAX], &[], &[]);
+        assert_eq!(uncompressed_arrays(&file).unwrap().len(), 128);
     }
 }
