@@ -180,10 +180,14 @@ pub fn fused_figure(
     let strongest = d.faults.first();
     let mut ses = LinePlot::new(
         format!(
-            "squared envelope spectrum, whitened, band {:.0}-{:.0} Hz{}",
+            "squared envelope spectrum, whitened, band {:.0}-{:.0} Hz{}{}",
             env.band_hz.0,
             env.band_hz.1,
-            strongest.map_or(String::new(), |f| format!(" (best for {})", f.kind.name()))
+            strongest.map_or(String::new(), |f| format!(" (best for {})", f.kind.name())),
+            report.pieces.map_or(String::new(), |p| format!(
+                ", {:.1} s piece {} of {}",
+                p.seconds, p.shown, p.count
+            ))
         ),
         "envelope frequency (Hz)",
         format!("|SES| / median floor (SES in {unit}²)"),

@@ -37,6 +37,9 @@ pub fn fused_json(
         "source": source,
         "samples": samples,
         "sampling_hz": fs,
+        // A record longer than 10 s: analysed in this many equal pieces of this length, the
+        // evidence combined, the spectra and lines those of piece `shown`; else null.
+        "pieces": r.pieces,
         "verdict": d.verdict.name(),
         "margin": d.margin,
         "faults": reported,

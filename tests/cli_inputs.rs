@@ -326,6 +326,47 @@ fn struct_fields_are_read_by_their_path() {
 }
 
 #[test]
+fn a_record_longer_than_ten_seconds_is_diagnosed_in_pieces() {
+    // The outer-race-like signal for 12 s (two pieces of 6 s) and 10 s (one).
+    for (seconds, pieces) in [(12.0, Some(2)), (10.0, None)] {
+        let path = temp(&format!("long_{seconds}.f32"));
+        let bytes: Vec<u8> = common::outer_race_like_for(seconds)
+            .iter()
+            .flat_map(|&v| (v as f32).to_le_bytes())
+            .collect();
+        std::fs::write(&path, bytes).unwrap();
+        let v = diagnose_json(&path, &[]);
+        assert_eq!(v["verdict"], "outer_race", "{seconds} s: {}", v["decision"]);
+        match pieces {
+            Some(count) => {
+                assert_eq!(v["pieces"]["count"], count);
+                assert_eq!(v["pieces"]["seconds"], 6.0);
+                let shown = v["pieces"]["shown"].as_u64().unwrap();
+                assert!((1..=2).contains(&shown), "{}", v["pieces"]);
+            }
+            None => assert!(v["pieces"].is_null(), "{}", v["pieces"]),
+        }
+        // The table says so.
+        let (code, out, err) = machdiag(&[
+            "diagnose",
+            &path,
+            "--fs",
+            "12000",
+            "--rpm",
+            "1800",
+            "--bearing",
+            "skf-6205",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(
+            out.contains("in 2 pieces of 6.000 s, their evidence combined"),
+            pieces.is_some(),
+            "{out}"
+        );
+    }
+}
+
+#[test]
 fn negative_numbers_reach_the_range_checks() {
     let x = outer_race_like();
     let path = write_rows("neg.csv", "a\n", x.iter().map(|v| format!("{v}")));

@@ -437,8 +437,14 @@ fn print_fused(
         }
         _ => String::new(),
     };
+    let pieces = r.pieces.map_or(String::new(), |p| {
+        format!(
+            "; in {} pieces of {:.3} s, their evidence combined (the lines shown: piece {})",
+            p.count, p.seconds, p.shown
+        )
+    });
     say!(
-        "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched{tacholess}",
+        "signal:   {} samples at {} Hz ({:.3} s); shaft {:.2}-{:.2} rpm searched{tacholess}{pieces}",
         samples.len(),
         fs,
         samples.len() as f64 / fs,

@@ -40,13 +40,19 @@ pub fn json(stdout: &str) -> serde_json::Value {
 /// 2 s at 12 kHz: impulses every 1/BPFO of a 6205 at 30 Hz (107.55 Hz) ringing at
 /// 2.5 kHz, in a deterministic broadband background.
 pub fn outer_race_like() -> Vec<f64> {
+    outer_race_like_for(2.0)
+}
+
+/// [`outer_race_like`] for `seconds` (one impact train throughout).
+#[allow(dead_code)]
+pub fn outer_race_like_for(seconds: f64) -> Vec<f64> {
     let fs: f64 = 12_000.0;
     let bpfo = 3.5848 * 30.0;
-    let mut x: Vec<f64> = (0..24_000)
+    let mut x: Vec<f64> = (0..(seconds * fs).round() as usize)
         .map(|i| 0.05 * ((i as f64 * 1.618).sin() + (i as f64 * 0.731).cos()))
         .collect();
     let mut t0: f64 = 0.001;
-    while t0 < 2.0 {
+    while t0 < seconds {
         let first = (t0 * fs).ceil() as usize;
         for i in first..(first + 60).min(x.len()) {
             let tau = i as f64 / fs - t0;

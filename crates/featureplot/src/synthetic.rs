@@ -17,6 +17,13 @@
 //! between the defect and the load direction: ψ = 2π f_r t for an inner-race defect (it
 //! turns with the shaft), ψ = 2π f_c t for a ball defect (it orbits with the cage), and the
 //! fixed angular position for an outer-race defect. w is white Gaussian noise.
+//!
+//! With a speed wander (relative amplitude w, period P) the machine turns at
+//! f_r (1 + w sin(2π t/P)): every rotation-locked quantity (impacts, load-zone angles, shaft
+//! harmonics) runs on the rotation time τ(t) = t + w P/(2π) (1 − cos(2π t/P)), the impacts at
+//! τ(t_j) = t_0 + (j + ε_j)/f_k; discrete non-bearing lines (electrical) keep their frequency.
+//! A machine under a varying load drifts so, and a record longer than the drift's time
+//! scale shows each fault line spread over w·f_k either side.
 
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -68,6 +75,9 @@ pub struct SyntheticBearing {
     /// with exponentially distributed amplitudes exciting the same resonance, as from
     /// looseness, rubbing or process impacts. They raise the kurtosis without any period.
     pub random_impacts: Option<(f64, f64)>,
+    /// Slow speed variation (relative amplitude w in [0, 0.5), period P in s): the shaft
+    /// turns at f_r (1 + w sin(2π t/P)) (see the module documentation). `None`: constant.
+    pub speed_wander: Option<(f64, f64)>,
     /// Random seed (jitter, phases, noise).
     pub seed: u64,
 }
@@ -90,6 +100,7 @@ impl SyntheticBearing {
             lines: Vec::new(),
             noise_std: 0.1,
             random_impacts: None,
+            speed_wander: None,
             seed: 0,
         }
     }
@@ -171,6 +182,38 @@ impl SyntheticBearing {
             (0.0..0.5).contains(&self.jitter),
             "[0, 0.5)",
         )?;
+        if let Some((w, period)) = self.speed_wander {
+            setting("speed wander", w, (0.0..0.5).contains(&w), "[0, 0.5)")?;
+            setting(
+                "speed wander period (s)",
+                period,
+                period > 0.0 && period.is_finite(),
+                "(0, ∞)",
+            )?;
+        }
+        // The rotation time τ(t) and its inverse (Newton's method: dτ/dt ≥ 1 − w > 1/2).
+        let tau = |t: f64| match self.speed_wander {
+            None => t,
+            Some((w, period)) => {
+                let k = 2.0 * std::f64::consts::PI / period;
+                t + w / k * (1.0 - (k * t).cos())
+            }
+        };
+        let time_at = |target: f64| match self.speed_wander {
+            None => target,
+            Some((w, period)) => {
+                let k = 2.0 * std::f64::consts::PI / period;
+                let mut t = target;
+                for _ in 0..50 {
+                    let step = (tau(t) - target) / (1.0 + w * (k * t).sin());
+                    t -= step;
+                    if step.abs() < 1e-12 * (1.0 + t.abs()) {
+                        break;
+                    }
+                }
+                t
+            }
+        };
         let freqs = self.fault_frequencies()?;
         let n = (self.duration_s * self.fs).round() as usize;
         let dt = 1.0 / self.fs;
@@ -222,7 +265,7 @@ impl SyntheticBearing {
             };
             let phase0: f64 = rng.random::<f64>() * 2.0 * std::f64::consts::PI;
             let t0 = rng.random::<f64>() / rate;
-            let end = self.duration_s;
+            let end = tau(self.duration_s);
             let mut j = 0u64;
             loop {
                 let eps = if self.jitter > 0.0 {
@@ -230,22 +273,23 @@ impl SyntheticBearing {
                 } else {
                     0.0
                 };
-                let t = t0 + (j as f64 + eps) / rate;
+                // The impact's rotation time, then its time.
+                let r = t0 + (j as f64 + eps) / rate;
                 j += 1;
-                if t >= end {
+                if r >= end {
                     break;
                 }
-                if t < 0.0 {
+                if r < 0.0 {
                     continue;
                 }
                 let psi = match modulation_hz {
-                    Some(fm) => 2.0 * std::f64::consts::PI * fm * t + phase0,
+                    Some(fm) => 2.0 * std::f64::consts::PI * fm * r + phase0,
                     None => fixed_angle,
                 };
                 let weight = psi.cos().max(0.0).powf(1.5);
                 let amp = fault.amplitude * weight;
                 if amp > 0.0 {
-                    strike(&mut x, t, amp);
+                    strike(&mut x, time_at(r).min(self.duration_s), amp);
                 }
             }
         }
@@ -253,12 +297,15 @@ impl SyntheticBearing {
             .shaft_harmonics
             .iter()
             .enumerate()
-            .map(|(m, &b)| ((m + 1) as f64 * freqs.shaft_hz, b));
-        for (f, b) in shaft.chain(self.lines.iter().copied()) {
+            .map(|(m, &b)| ((m + 1) as f64 * freqs.shaft_hz, b, true));
+        let lines = self.lines.iter().map(|&(f, b)| (f, b, false));
+        for (f, b, turns) in shaft.chain(lines) {
             let phase: f64 = rng.random::<f64>() * 2.0 * std::f64::consts::PI;
             let w = 2.0 * std::f64::consts::PI * f;
             for (i, v) in x.iter_mut().enumerate() {
-                *v += b * (w * i as f64 * dt + phase).sin();
+                let t = i as f64 * dt;
+                let t = if turns { tau(t) } else { t };
+                *v += b * (w * t + phase).sin();
             }
         }
         if self.noise_std > 0.0 {

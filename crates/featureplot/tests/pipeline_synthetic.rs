@@ -255,3 +255,30 @@ fn other_rigs_sampling_rates_and_resonances() {
     }
     assert!(wrong.is_empty(), "{wrong:?}");
 }
+
+#[test]
+fn a_long_record_whose_speed_wanders_is_diagnosed_in_pieces() {
+    // 40 s of a weak outer-race fault on a machine whose speed wanders by ± 1 % over 20 s
+    // (`cargo run --release --example long_records`): as one spectrum the lines smear over
+    // ± 1 % and this record read healthy (margin 0.90), while records of 2–10 s of the same
+    // machine name the fault. Analysed in four pieces of 10 s, the evidence
+    // combined by Fisher's method, it is the outer race; the same machine without the
+    // fault stays healthy.
+    let bearing = BearingKinematics::skf_6205();
+    for fault in [Some(FaultKind::OuterRace), None] {
+        let mut s = SyntheticBearing::new(bearing, SHAFT, FS, 40.0).with_seed(0);
+        s.speed_wander = Some((0.01, 20.0));
+        if let Some(kind) = fault {
+            s = s.with_fault(kind, 0.25);
+        }
+        let r = diagnose(&s, SHAFT);
+        let want = if fault.is_some() {
+            Verdict::OuterRace
+        } else {
+            Verdict::Healthy
+        };
+        assert_eq!(r.verdict(), want, "{:?}", r.decision);
+        let p = r.pieces.expect("a 40 s record is cut");
+        assert_eq!((p.count, p.seconds), (4, 10.0));
+    }
+}

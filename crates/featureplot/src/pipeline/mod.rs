@@ -28,6 +28,11 @@
 //!    healthy recording of the machine the envelope thresholds can be calibrated on it
 //!    instead ([`calibration`]).
 //!
+//! A record longer than [`MAX_PIECE_S`] (10 s) goes through stages 1–4 in equal pieces of
+//! at most that length, and the decision takes each envelope score combined over the
+//! pieces by Fisher's method ([`pieces`]): a machine's speed drifts, and a fault line
+//! smeared over a long record's fine resolution loses the evidence a shorter one keeps.
+//!
 //! ```
 //! use featureplot::pipeline::{BearingDiagnosis, ShaftSpeed};
 //! use featureplot::{BearingKinematics, FaultKind, SyntheticBearing, Verdict};
@@ -50,6 +55,7 @@ pub mod calibration;
 pub mod checks;
 pub mod decision;
 pub mod evidence;
+pub mod pieces;
 
 use crate::analysis::{AnalysisResult, BearingAnalysis};
 use crate::diagnosis::{FaultKind, Verdict};
@@ -65,6 +71,7 @@ use crate::methods::speed::{refine_shaft_speed_with, refine_shaft_speeds_with, S
 pub use calibration::HealthyCalibration;
 pub use decision::{decide, Decision, FaultDecision, Thresholds, CALIBRATED};
 pub use evidence::{Method, MethodEvidence, MethodFault};
+pub use pieces::{Pieces, MAX_PIECE_S};
 
 /// Relative slip of the rolling elements searched around each fault frequency (1–2 % in
 /// practice: Randall & Antoni 2011).
@@ -217,6 +224,10 @@ pub struct DiagnosisReport {
     pub feature_plot_skipped: Option<String>,
     /// The decision.
     pub decision: Decision,
+    /// A record longer than [`MAX_PIECE_S`]: how it was cut (the evidence is combined over
+    /// the pieces, the spectra are those of the piece shown; [`pieces`]). `None`: the
+    /// whole record is one spectrum.
+    pub pieces: Option<Pieces>,
 }
 
 /// A dead or constant sensor: no diagnosis is possible.
@@ -367,6 +378,24 @@ impl BearingDiagnosis {
         signal: &[f64],
         fs: f64,
     ) -> Result<DiagnosisReport, FeatureError> {
+        self.check(signal, fs)?;
+        let count = pieces::piece_count(signal.len(), fs);
+        if count == 1 {
+            return self.run_piece(planner, signal, fs, false).map(|(r, _)| r);
+        }
+        // A long record: the fewest equal pieces of at most MAX_PIECE_S, their evidence
+        // combined ([`pieces`]).
+        let len = signal.len() / count;
+        let parts = signal
+            .chunks_exact(len)
+            .take(count)
+            .map(|piece| self.run_piece(planner, piece, fs, true))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(pieces::combine(parts, len as f64 / fs))
+    }
+
+    /// The checks of the settings and the record that every piece shares.
+    fn check(&self, signal: &[f64], fs: f64) -> Result<(), FeatureError> {
         FeatureError::check_signal(signal, fs, 256)?;
         self.speed.check()?;
         if !(0.0..0.5).contains(&self.slip) {
@@ -383,6 +412,20 @@ impl BearingDiagnosis {
                 range: "> 0",
             });
         }
+        Ok(())
+    }
+
+    /// The pipeline on one spectrum's worth of record; with `own_table`, also every
+    /// envelope method's own margin of each fault without each other fault's lines (what
+    /// [`pieces::combine`] needs).
+    fn run_piece(
+        &self,
+        planner: &mut rustfft::FftPlanner<f64>,
+        signal: &[f64],
+        fs: f64,
+        own_table: bool,
+    ) -> Result<(DiagnosisReport, pieces::OwnTable), FeatureError> {
+        self.check(signal, fs)?;
         let nyquist = fs / 2.0;
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
@@ -519,13 +562,24 @@ impl BearingDiagnosis {
             Some((again.score - cost) / self.thresholds.get(method, weaker))
         };
         let decision = decide(&methods, own);
+        let mut table: pieces::OwnTable = Vec::new();
+        if own_table {
+            let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+            for m in pieces::ENVELOPE_METHODS {
+                for weak in kinds {
+                    for strong in kinds.into_iter().filter(|&k| k != weak) {
+                        table.push((m, weak, strong, own(m, weak, strong)));
+                    }
+                }
+            }
+        }
         // The spectrum of the verdict's fault (the strongest fault's best band).
         let shown = decision
             .faults
             .first()
             .and_then(|f| index(f.kind))
             .map_or_else(|| whole.clone(), |i| bands.best_of(i).1.clone());
-        Ok(DiagnosisReport {
+        let report = DiagnosisReport {
             speed,
             speed_check,
             shaft_hz: shaft,
@@ -541,7 +595,9 @@ impl BearingDiagnosis {
             feature_plot: plot,
             feature_plot_skipped: skipped,
             decision,
-        })
+            pieces: None,
+        };
+        Ok((report, table))
     }
 
     fn method_fault(
