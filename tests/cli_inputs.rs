@@ -367,6 +367,31 @@ fn a_record_longer_than_ten_seconds_is_diagnosed_in_pieces() {
 }
 
 #[test]
+fn pasted_copies_of_a_record_are_diagnosed_as_one() {
+    // Five copies of the 2 s outer-race-like record pasted together: periodic at 2 s, its
+    // envelope spectrum is lines 0.5 Hz apart, which every fault comb found (it read
+    // `multiple`, margin 13.8). One copy is diagnosed, with a warning.
+    let x = outer_race_like();
+    let one = temp("one_copy.f32");
+    let five = temp("five_copies.f32");
+    let bytes = |copies: usize| -> Vec<u8> {
+        (0..copies)
+            .flat_map(|_| x.iter().flat_map(|&v| (v as f32).to_le_bytes()))
+            .collect()
+    };
+    std::fs::write(&one, bytes(1)).unwrap();
+    std::fs::write(&five, bytes(5)).unwrap();
+    let (a, b) = (diagnose_json(&one, &[]), diagnose_json(&five, &[]));
+    assert_eq!((&b["verdict"], &b["margin"]), (&a["verdict"], &a["margin"]));
+    let warnings = b["warnings"].to_string();
+    assert!(
+        warnings.contains("the record is 5.00 exact copies of its first 24000 samples"),
+        "{warnings}"
+    );
+    assert!(!a["warnings"].to_string().contains("exact copies"));
+}
+
+#[test]
 fn negative_numbers_reach_the_range_checks() {
     let x = outer_race_like();
     let path = write_rows("neg.csv", "a\n", x.iter().map(|v| format!("{v}")));

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use machdiag::featureplot::pipeline::checks::signal_warnings;
+use machdiag::featureplot::pipeline::checks::{first_copy, signal_warnings};
 use machdiag::featureplot::pipeline::{
     BearingDiagnosis, DiagnosisReport, HealthyCalibration, ShaftSpeed,
 };
@@ -241,6 +241,8 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
         return report_no_signal(&args, &source, &samples, fs, dead.mean);
     }
     let warnings = signal_warnings(&samples);
+    // Pasted copies of one stretch: every method analyses the first (warned of above).
+    let samples = first_copy(&samples).to_vec();
     if !args.frequencies.is_empty() && args.method != "feature-plot" && args.baseline.is_none() {
         eprintln!(
             "warning: --frequency is watched by --method feature-plot only; the fused \

@@ -58,6 +58,8 @@ pub fn run(args: FeaturePlotArgs) -> Result<(), CliError> {
     for w in machdiag::featureplot::pipeline::checks::signal_warnings(&samples) {
         eprintln!("warning: {w}");
     }
+    // Pasted copies of one stretch: the first (warned of above).
+    let samples = machdiag::featureplot::pipeline::checks::first_copy(&samples).to_vec();
     let mut pre = Preprocessing::default()
         .with_derivative(args.derivative)?
         .with_decimation(args.decimate)?

@@ -1,6 +1,8 @@
 //! Checks of the sensor before any diagnosis: what in a record says the measurement itself
 //! is suspect (a clipped amplifier or converter, a sensor that delivers a few quantisation
-//! levels only). They warn; a constant record is refused ([`super::BearingDiagnosis::no_signal`]).
+//! levels only, a record made of pasted copies of one stretch). They warn; a constant
+//! record is refused ([`super::BearingDiagnosis::no_signal`]), and of a record of exact
+//! copies the pipeline analyses one copy ([`repetition_period`]).
 //!
 //! ```
 //! use featureplot::pipeline::checks::{signal_warnings, SignalWarning};
@@ -34,6 +36,17 @@ pub enum SignalWarning {
         /// Distinct sample values.
         levels: usize,
     },
+    /// The record is exact copies of its first `period` samples (pasted together, or
+    /// looped by a player): no measurement repeats itself bit for bit. The copies hold no
+    /// new information, and their seams make the whole record periodic at the copy's
+    /// length, a comb of lines 1/T apart that every fault's comb finds; the diagnosis
+    /// analyses the first copy.
+    Repeats {
+        /// Samples per copy.
+        period: usize,
+        /// Copies (the last one possibly cut short).
+        copies: f64,
+    },
 }
 
 impl std::fmt::Display for SignalWarning {
@@ -52,6 +65,11 @@ impl std::fmt::Display for SignalWarning {
                 f,
                 "the record takes only {levels} distinct values: a dead, disconnected or \
                  badly scaled sensor?"
+            ),
+            SignalWarning::Repeats { period, copies } => write!(
+                f,
+                "the record is {copies:.2} exact copies of its first {period} samples (pasted \
+                 or looped?): the copies hold no new information, only the first is analysed"
             ),
         }
     }
@@ -88,6 +106,47 @@ fn levels_below(signal: &[f64], limit: usize) -> Option<usize> {
         }
     }
     Some(seen.len())
+}
+
+/// Shortest copy [`repetition_period`] looks for (samples; the pipeline's shortest record).
+pub const MIN_REPEAT: usize = 256;
+
+/// Candidate periods [`repetition_period`] verifies before it gives up (each whose first
+/// samples match; a record of long constant stretches could offer many).
+const REPEAT_CANDIDATES: usize = 64;
+
+/// The period P (samples, at least [`MIN_REPEAT`]) when `signal` is two or more exact
+/// copies of its first P samples (x\[i + P\] = x\[i\] bit for bit for every i, the last copy
+/// possibly cut short); `None` for any measured record. One pass over the candidate
+/// periods (those where the first 16 samples recur), at most [`REPEAT_CANDIDATES`] of them
+/// verified.
+pub fn repetition_period(signal: &[f64]) -> Option<usize> {
+    let n = signal.len();
+    if n < 2 * MIN_REPEAT {
+        return None;
+    }
+    let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    let head = &signal[..16];
+    let mut tried = 0;
+    for p in MIN_REPEAT..=n / 2 {
+        if !same(&signal[p..p + 16], head) {
+            continue;
+        }
+        if same(&signal[p..], signal) {
+            return Some(p);
+        }
+        tried += 1;
+        if tried >= REPEAT_CANDIDATES {
+            return None;
+        }
+    }
+    None
+}
+
+/// `signal`'s first copy when it is exact copies of one stretch ([`repetition_period`]),
+/// else all of it: what the diagnosis analyses.
+pub fn first_copy(signal: &[f64]) -> &[f64] {
+    repetition_period(signal).map_or(signal, |period| &signal[..period])
 }
 
 /// The warnings about the record `signal` (empty for a sound measurement).
@@ -127,6 +186,12 @@ pub fn signal_warnings(signal: &[f64]) -> Vec<SignalWarning> {
                 longest_run: longest,
             });
         }
+    }
+    if let Some(period) = repetition_period(signal) {
+        out.push(SignalWarning::Repeats {
+            period,
+            copies: signal.len() as f64 / period as f64,
+        });
     }
     out
 }
@@ -178,5 +243,40 @@ mod tests {
         assert!(!signal_warnings(&r16)
             .iter()
             .any(|w| matches!(w, SignalWarning::FewLevels { .. })));
+    }
+
+    #[test]
+    fn pasted_copies_are_found_and_nothing_else() {
+        let x = crate::test_signals::uniform(3_000, 7);
+        // Three copies and a part of a fourth.
+        let pasted: Vec<f64> = x.iter().cycle().take(3 * 3_000 + 700).copied().collect();
+        assert_eq!(repetition_period(&pasted), Some(3_000));
+        assert_eq!(
+            signal_warnings(&pasted),
+            vec![SignalWarning::Repeats {
+                period: 3_000,
+                copies: 9_700.0 / 3_000.0
+            }]
+        );
+        // One sample of the third copy changed: not copies.
+        let mut touched = pasted.clone();
+        touched[6_500] += 1e-12;
+        assert_eq!(repetition_period(&touched), None);
+        // Noise is no copy; copies shorter than MIN_REPEAT are found as their shortest
+        // multiple of at least that length.
+        assert_eq!(repetition_period(&x), None);
+        let short: Vec<f64> = x[..100].iter().cycle().take(5_000).copied().collect();
+        assert_eq!(repetition_period(&short), Some(300));
+        // Long zero stretches between spikes offer many candidates; the search stops.
+        let sparse: Vec<f64> = (0..200_000)
+            .map(|k| {
+                if k % 997 == 0 || k == 150_001 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert_eq!(repetition_period(&sparse), None);
     }
 }

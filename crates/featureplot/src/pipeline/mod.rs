@@ -2,7 +2,7 @@
 //!
 //! 1. *Check the signal*: a constant (or all-zero) record is a dead sensor, `no_signal`;
 //!    clipping and a sensor with a few quantisation levels only are warned of
-//!    ([`checks`]).
+//!    ([`checks`]); of a record made of exact copies of one stretch, one copy is analysed.
 //! 2. *Speed* ([`crate::methods::speed`]): the shaft frequency is estimated from the shaft
 //!    harmonics and reported. With a nominal speed the fault lines are searched over its
 //!    uncertainty widened by the rolling elements' slip (the fault-line comb over a fine
@@ -379,6 +379,8 @@ impl BearingDiagnosis {
         fs: f64,
     ) -> Result<DiagnosisReport, FeatureError> {
         self.check(signal, fs)?;
+        // Pasted copies of one stretch: the first copy ([`checks::repetition_period`]).
+        let signal = checks::first_copy(signal);
         let count = pieces::piece_count(signal.len(), fs);
         if count == 1 {
             return self.run_piece(planner, signal, fs, false).map(|(r, _)| r);
