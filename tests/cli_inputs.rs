@@ -347,16 +347,9 @@ fn a_record_longer_than_ten_seconds_is_diagnosed_in_pieces() {
             None => assert!(v["pieces"].is_null(), "{}", v["pieces"]),
         }
         // The table says so.
-        let (code, out, err) = machdiag(&[
-            "diagnose",
-            &path,
-            "--fs",
-            "12000",
-            "--rpm",
-            "1800",
-            "--bearing",
-            "skf-6205",
-        ]);
+        let mut args = vec!["diagnose", path.as_str()];
+        args.extend(DIAG);
+        let (code, out, err) = machdiag(&args);
         assert_eq!(code, 0, "{err}");
         assert_eq!(
             out.contains("in 2 pieces of 6.000 s, their evidence combined"),

@@ -48,15 +48,21 @@ def ckurt(c):
     return np.mean(p * p) / np.mean(p) ** 2 - 2.0
 
 
-def kurtogram(x, levels):
-    x = x - x.mean()
-    rows = [(0.0, [np.mean(x**4) / np.mean(x**2) ** 2 - 3.0])]
+def bank():
+    """The tree's filters: the binary pair h, g and the three ternary t_k."""
     p2 = firwin(17, 1 / 8, fs=1.0)
     p3 = firwin(25, 1 / 12, fs=1.0)
     n2, n3 = np.arange(17), np.arange(25)
     h = p2 * np.exp(2j * np.pi * n2 / 8)
     g = p2 * np.exp(2j * np.pi * 3 * n2 / 8)
     t = [p3 * np.exp(2j * np.pi * (2 * k + 1) * n3 / 12) for k in range(3)]
+    return h, g, t
+
+
+def kurtogram(x, levels):
+    x = x - x.mean()
+    rows = [(0.0, [np.mean(x**4) / np.mean(x**2) ** 2 - 3.0])]
+    h, g, t = bank()
     nodes = [x.astype(complex)]
     for k in range(levels):
         if k + np.log2(3) <= levels:
@@ -84,12 +90,7 @@ def kurtogram_fast(x, levels):
     x = x - x.mean()
     x2 = x * x
     rows = [(0.0, [np.mean(x2 * x2) / np.mean(x2) ** 2 - 3.0])]
-    p2 = firwin(17, 1 / 8, fs=1.0)
-    p3 = firwin(25, 1 / 12, fs=1.0)
-    n2, n3 = np.arange(17), np.arange(25)
-    h = p2 * np.exp(2j * np.pi * n2 / 8)
-    g = p2 * np.exp(2j * np.pi * 3 * n2 / 8)
-    t = [p3 * np.exp(2j * np.pi * (2 * k + 1) * n3 / 12) for k in range(3)]
+    h, g, t = bank()
 
     def fd(f, c, d):
         return upfirdn(f, c, down=d)[: -(-len(c) // d)]

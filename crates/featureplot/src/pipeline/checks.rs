@@ -113,7 +113,7 @@ pub const MIN_REPEAT: usize = 256;
 
 /// Candidate periods [`repetition_period`] verifies before it gives up (each whose first
 /// samples match; a record of long constant stretches could offer many).
-const REPEAT_CANDIDATES: usize = 64;
+pub const REPEAT_CANDIDATES: usize = 64;
 
 /// The period P (samples, at least [`MIN_REPEAT`]) when `signal` is two or more exact
 /// copies of its first P samples (x\[i + P\] = x\[i\] bit for bit for every i, the last copy

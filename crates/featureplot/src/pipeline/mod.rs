@@ -337,7 +337,9 @@ impl BearingDiagnosis {
         .collect()
     }
 
-    /// Runs the pipeline on `signal` sampled at `fs`.
+    /// Runs the pipeline on `signal` sampled at `fs`: on its first copy when it is exact
+    /// copies of one stretch ([`checks::repetition_period`]), in pieces of at most
+    /// [`MAX_PIECE_S`] with their evidence combined when it is longer ([`pieces`]).
     ///
     /// # Errors
     ///
@@ -391,7 +393,11 @@ impl BearingDiagnosis {
         let parts = signal
             .chunks_exact(len)
             .take(count)
-            .map(|piece| self.run_piece(planner, piece, fs, true))
+            .map(|piece| {
+                // A piece can be dead where the record is not (a sensor that dropped out).
+                self.check(piece, fs)?;
+                self.run_piece(planner, piece, fs, true)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(pieces::combine(parts, len as f64 / fs))
     }
@@ -417,7 +423,8 @@ impl BearingDiagnosis {
         Ok(())
     }
 
-    /// The pipeline on one spectrum's worth of record; with `own_table`, also every
+    /// The pipeline on one spectrum's worth of record (checked by [`Self::check`]); with
+    /// `own_table`, also every
     /// envelope method's own margin of each fault without each other fault's lines (what
     /// [`pieces::combine`] needs).
     fn run_piece(
@@ -427,7 +434,6 @@ impl BearingDiagnosis {
         fs: f64,
         own_table: bool,
     ) -> Result<(DiagnosisReport, pieces::OwnTable), FeatureError> {
-        self.check(signal, fs)?;
         let nyquist = fs / 2.0;
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
