@@ -489,7 +489,8 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
             bytes.len()
         )));
     }
-    let arrays = mat_container::uncompressed_arrays(bytes).map_err(unsupported)?;
+    let (arrays, labels) =
+        mat_container::uncompressed_arrays_and_names(bytes).map_err(unsupported)?;
     let mat = matfile::MatFile::parse(arrays.as_slice())
         .map_err(|e| unsupported(format!("not a readable .mat file (truncated?): {e}")))?;
     if mat.arrays().is_empty() {
@@ -499,7 +500,19 @@ fn mat(bytes: &[u8], path: &Path, variable: Option<&str>) -> Result<Recording, I
                 .into(),
         ));
     }
-    let names: Vec<&str> = mat.arrays().iter().map(|a| a.name()).collect();
+    // Each variable, with the `Name` its struct element gives it (a Paderborn file's
+    // `rec.Y(7).Data (vibration_1)`).
+    let names: Vec<String> = mat
+        .arrays()
+        .iter()
+        .map(|a| {
+            let element = a.name().rsplit_once('.').map_or("", |(e, _)| e);
+            match labels.iter().find(|(path, _)| path == element) {
+                Some((_, label)) => format!("{} ({label})", a.name()),
+                None => a.name().to_string(),
+            }
+        })
+        .collect();
     let available = names.join(", ");
     let array = match variable {
         Some(v) => mat

@@ -279,8 +279,9 @@ fn struct_fields_are_read_by_their_path() {
         "signal has 200 samples, at least 256 are needed",
     );
     // A compressed struct whose field Y is a 1 × 2 struct array: its elements by MATLAB's
-    // 1-based index; two vectors are ambiguous and the error names them by path (the text
-    // fields are left out, and so is a column nested deeper than MAX_STRUCT_DEPTH).
+    // 1-based index; two vectors are ambiguous and the error names them by path, each with
+    // its element's Name text (the text fields are not variables, and a column nested
+    // deeper than MAX_STRUCT_DEPTH is left out).
     let v = diagnose_fixture(
         "struct_array.mat",
         &["--variable", "rec.Y(2).Data", "--rpm", "1797"],
@@ -303,7 +304,8 @@ fn struct_fields_are_read_by_their_path() {
             "--bearing",
             "skf-6205",
         ],
-        "holds several variables (rec.Y(1).Data, rec.Y(2).Data); choose one with --variable",
+        "holds several variables (rec.Y(1).Data (short), rec.Y(2).Data (vibration)); choose one \
+         with --variable",
     );
     // A vector with `fs` beside it at the top level, as MATLAB users save a recording.
     let path = fixture("top_level_fs.mat");

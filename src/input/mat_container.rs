@@ -25,10 +25,14 @@ const MI_COMPRESSED: u32 = 15;
 const MI_INT8: u32 = 1;
 const MI_INT32: u32 = 5;
 const MI_UINT32: u32 = 6;
-/// Array class of a structure (the low byte of the array flags).
+/// Array classes of a structure and of text (the low byte of the array flags).
 const MX_STRUCT: u32 = 2;
+const MX_CHAR: u32 = 4;
 /// Array classes of numeric arrays: double, single, int8 … uint64.
 const MX_NUMERIC: std::ops::RangeInclusive<u32> = 6..=15;
+
+/// Struct elements' `Name` texts: (the element's path, its text).
+pub type Labels = Vec<(String, String)>;
 
 /// The deepest struct nesting flattened (deeper fields are left out).
 pub const MAX_STRUCT_DEPTH: usize = 8;
@@ -37,13 +41,21 @@ pub const MAX_STRUCT_DEPTH: usize = 8;
 /// samples, more than the longest recording `simulate` writes).
 pub const MAX_INFLATED_BYTES: u64 = 1 << 30;
 
-/// The file with every array element uncompressed and every other element dropped, or why
-/// it cannot be read.
-pub fn uncompressed_arrays(bytes: &[u8]) -> Result<Vec<u8>, String> {
-    uncompressed_arrays_within(bytes, MAX_INFLATED_BYTES)
+/// The file with every array element uncompressed (structs flattened) and every other
+/// element dropped, and the text of every struct's `Name` field by the struct's path
+/// (`rec.Y(7)` → `vibration_1`: how the Paderborn files name their channels, so that a list
+/// of variables can say which is which); or why the file cannot be read.
+pub fn uncompressed_arrays_and_names(bytes: &[u8]) -> Result<(Vec<u8>, Labels), String> {
+    let mut names = Vec::new();
+    let out = uncompressed_arrays_within(bytes, MAX_INFLATED_BYTES, &mut names)?;
+    Ok((out, names))
 }
 
-fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, String> {
+fn uncompressed_arrays_within(
+    bytes: &[u8],
+    limit: u64,
+    names: &mut Labels,
+) -> Result<Vec<u8>, String> {
     let little = match bytes.get(126..128) {
         Some(b"IM") => true,
         Some(b"MI") => false,
@@ -79,7 +91,7 @@ fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, Strin
         };
         match kind {
             MI_MATRIX => {
-                emit_array(data, word, &mut out)?;
+                emit_array(data, word, &mut out, names)?;
                 // Uncompressed elements are padded to 8 bytes.
                 at = start + size.div_ceil(8) * 8;
             }
@@ -106,7 +118,7 @@ fn uncompressed_arrays_within(bytes: &[u8], limit: u64) -> Result<Vec<u8>, Strin
                             inflated.len() - 8
                         ));
                     }
-                    emit_array(&inflated[8..8 + inner], word, &mut out)?;
+                    emit_array(&inflated[8..8 + inner], word, &mut out, names)?;
                 }
                 // Compressed elements are not padded.
                 at = start + size;
@@ -123,11 +135,12 @@ fn emit_array(
     data: &[u8],
     word: impl Fn(&[u8]) -> u32 + Copy,
     out: &mut Vec<u8>,
+    names: &mut Labels,
 ) -> Result<(), String> {
     match array_head(data, word) {
         Ok(head) if head.class == MX_STRUCT => {
             let name = String::from_utf8_lossy(head.name).into_owned();
-            flatten_struct(data, &head, &name, 0, word, out)
+            flatten_struct(data, &head, &name, 0, word, out, names)
         }
         // Any other array goes to `matfile` as it is (which reads it or says why not).
         _ => {
@@ -200,7 +213,8 @@ fn subelement(
 }
 
 /// Appends the numeric fields of the struct whose array data is `data` as top-level arrays
-/// named `name.field` (`name(i).field` for element i of a struct array).
+/// named `name.field` (`name(i).field` for element i of a struct array), and the text of a
+/// `Name` field to `labels` under the element's path.
 fn flatten_struct(
     data: &[u8],
     head: &ArrayHead<'_>,
@@ -208,6 +222,7 @@ fn flatten_struct(
     depth: usize,
     word: impl Fn(&[u8]) -> u32 + Copy,
     out: &mut Vec<u8>,
+    labels: &mut Labels,
 ) -> Result<(), String> {
     if depth >= MAX_STRUCT_DEPTH {
         return Ok(());
@@ -239,14 +254,19 @@ fn flatten_struct(
             if kind != MI_MATRIX || value.is_empty() {
                 continue;
             }
-            let path = if count == 1 {
-                format!("{name}.{field}")
+            let element = if count == 1 {
+                name.to_string()
             } else {
-                format!("{name}({}).{field}", i + 1)
+                format!("{name}({})", i + 1)
             };
+            let path = format!("{element}.{field}");
             let child = array_head(value, word)?;
             if child.class == MX_STRUCT {
-                flatten_struct(value, &child, &path, depth + 1, word, out)?;
+                flatten_struct(value, &child, &path, depth + 1, word, out, labels)?;
+            } else if child.class == MX_CHAR && field == "Name" {
+                if let Some(text) = char_text(value, &child, word) {
+                    labels.push((element, text));
+                }
             } else if MX_NUMERIC.contains(&child.class) {
                 // The field's array under its path's name: flags and dimensions, the new
                 // name, then its data as stored.
@@ -266,6 +286,33 @@ fn flatten_struct(
         }
     }
     Ok(())
+}
+
+/// The text of a char array (UTF-16 or 8-bit code units), at most 64 characters; `None`
+/// when its data is not text.
+fn char_text(data: &[u8], head: &ArrayHead<'_>, word: impl Fn(&[u8]) -> u32) -> Option<String> {
+    let (kind, units, _) = subelement(data, head.rest_at, &word).ok()?;
+    let text = match kind {
+        // miUINT16, miUTF16: two bytes a unit in the file's byte order.
+        4 | 17 => {
+            let little = word(&1u32.to_le_bytes()) == 1;
+            let u: Vec<u16> = units
+                .chunks_exact(2)
+                .map(|c| {
+                    if little {
+                        u16::from_le_bytes([c[0], c[1]])
+                    } else {
+                        u16::from_be_bytes([c[0], c[1]])
+                    }
+                })
+                .collect();
+            String::from_utf16_lossy(&u)
+        }
+        // miINT8, miUINT8, miUTF8.
+        1 | 2 | 16 => String::from_utf8_lossy(units).into_owned(),
+        _ => return None,
+    };
+    Some(text.chars().filter(|c| !c.is_control()).take(64).collect())
 }
 
 /// Appends a data element of type `kind` whose data is the concatenation of `parts`,
@@ -299,6 +346,10 @@ mod tests {
     use super::*;
     use std::io::Write;
 
+    fn uncompressed_arrays(bytes: &[u8]) -> Result<Vec<u8>, String> {
+        uncompressed_arrays_and_names(bytes).map(|(out, _)| out)
+    }
+
     fn header() -> Vec<u8> {
         let mut h = b"MATLAB 5.0 MAT-file, test".to_vec();
         h.resize(124, b' ');
@@ -326,10 +377,10 @@ mod tests {
         assert!(compressed.len() < 64 << 10);
         let mut file = header();
         file.extend(element(MI_COMPRESSED, &compressed));
-        let e = uncompressed_arrays_within(&file, 1 << 20).unwrap_err();
+        let e = uncompressed_arrays_within(&file, 1 << 20, &mut Vec::new()).unwrap_err();
         assert!(e.contains("inflate to more than 1 MiB"), "{e}");
         // Within the limit it is inflated.
-        let ok = uncompressed_arrays_within(&file, 8 << 20).unwrap();
+        let ok = uncompressed_arrays_within(&file, 8 << 20, &mut Vec::new()).unwrap();
         assert_eq!(ok.len(), 128 + 8 + (4 << 20));
     }
 
