@@ -30,9 +30,11 @@ use crate::diagnosis::FaultKind;
 use crate::methods::envelope::fisher_bits;
 
 /// The longest record analysed as one spectrum (s): ten seconds, the CWRU data set's record
-/// length, over which the load of a test rig, and so its speed, stays constant to within the
-/// line window of 0.2 %; and long enough for resolutions of 0.1 Hz, far finer than any
-/// sideband spacing (the cage frequency, a few Hz).
+/// length, whose fault lines stay within the line window of 0.2 % (its faults are found
+/// with that window, `cwru_evaluation`), and a resolution of 0.1 Hz, far finer than any
+/// sideband spacing (the cage frequency, a few Hz). Longer, a drift of the speed can move a
+/// line by more than its window; shorter pieces would give up resolution and evidence a
+/// steady machine keeps.
 pub const MAX_PIECE_S: f64 = 10.0;
 
 /// How a long record was cut.
