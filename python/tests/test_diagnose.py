@@ -243,3 +243,15 @@ def test_bad_signals():
         machdiag.diagnose(np.ones(100, complex), FS, **ok)
     with pytest.raises(ValueError, match="short|samples"):
         machdiag.diagnose(np.random.default_rng(0).standard_normal(10), FS, **ok)
+
+
+def test_a_record_longer_than_ten_seconds_is_diagnosed_in_pieces():
+    # The textbook signal's spacing jitter accumulates (a random walk of the impacts'
+    # phase), as a slowly drifting speed does: 12 s are diagnosed as two pieces of 6 s.
+    x = impacts(F["bpfo"], fs=FS, seconds=12.0, noise=0.5, seed=3)
+    d = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205")
+    assert d.verdict == "outer_race"
+    pieces = d.to_dict()["pieces"]
+    assert (pieces["count"], pieces["seconds"]) == (2, 6.0) and pieces["shown"] in (1, 2)
+    short = machdiag.diagnose(x[: int(10 * FS)], FS, rpm=RPM, bearing="skf-6205")
+    assert short.verdict == "outer_race" and short.to_dict()["pieces"] is None
