@@ -51,23 +51,54 @@ pub fn uncompressed_arrays_and_names(bytes: &[u8]) -> Result<(Vec<u8>, Labels), 
     Ok((out, names))
 }
 
+/// The file's byte order, read from its header's endianness indicator.
+#[derive(Debug, Clone, Copy)]
+struct ByteOrder {
+    little: bool,
+}
+
+impl ByteOrder {
+    /// The 32-bit word at the start of `b`.
+    fn u32(self, b: &[u8]) -> u32 {
+        let a = [b[0], b[1], b[2], b[3]];
+        if self.little {
+            u32::from_le_bytes(a)
+        } else {
+            u32::from_be_bytes(a)
+        }
+    }
+
+    /// The 16-bit unit at the start of `b`.
+    fn u16(self, b: &[u8]) -> u16 {
+        let a = [b[0], b[1]];
+        if self.little {
+            u16::from_le_bytes(a)
+        } else {
+            u16::from_be_bytes(a)
+        }
+    }
+
+    /// `v` as the file stores it.
+    fn bytes(self, v: u32) -> [u8; 4] {
+        if self.little {
+            v.to_le_bytes()
+        } else {
+            v.to_be_bytes()
+        }
+    }
+}
+
 fn uncompressed_arrays_within(
     bytes: &[u8],
     limit: u64,
     names: &mut Labels,
 ) -> Result<Vec<u8>, String> {
-    let little = match bytes.get(126..128) {
-        Some(b"IM") => true,
-        Some(b"MI") => false,
-        _ => return Err("no endianness indicator in the .mat header".into()),
-    };
-    let word = |b: &[u8]| {
-        let a = [b[0], b[1], b[2], b[3]];
-        if little {
-            u32::from_le_bytes(a)
-        } else {
-            u32::from_be_bytes(a)
-        }
+    let order = ByteOrder {
+        little: match bytes.get(126..128) {
+            Some(b"IM") => true,
+            Some(b"MI") => false,
+            _ => return Err("no endianness indicator in the .mat header".into()),
+        },
     };
     let mut out = bytes[..128].to_vec();
     let mut budget = limit;
@@ -78,7 +109,7 @@ fn uncompressed_arrays_within(
                 "truncated after byte {at} (an incomplete element tag)"
             ));
         };
-        let (kind, size) = (word(&tag[..4]), word(&tag[4..]) as usize);
+        let (kind, size) = (order.u32(&tag[..4]), order.u32(&tag[4..]) as usize);
         let start = at + 8;
         let Some(data) = start
             .checked_add(size)
@@ -91,7 +122,7 @@ fn uncompressed_arrays_within(
         };
         match kind {
             MI_MATRIX => {
-                emit_array(data, word, &mut out, names)?;
+                emit_array(data, order, &mut out, names)?;
                 // Uncompressed elements are padded to 8 bytes.
                 at = start + size.div_ceil(8) * 8;
             }
@@ -110,15 +141,15 @@ fn uncompressed_arrays_within(
                 }
                 budget -= inflated.len() as u64;
                 // The inflated stream is one data element of its own.
-                if inflated.len() >= 8 && word(&inflated[..4]) == MI_MATRIX {
-                    let inner = word(&inflated[4..8]) as usize;
+                if inflated.len() >= 8 && order.u32(&inflated[..4]) == MI_MATRIX {
+                    let inner = order.u32(&inflated[4..8]) as usize;
                     if inner > inflated.len() - 8 {
                         return Err(format!(
                             "a compressed variable declares {inner} bytes and holds {}",
                             inflated.len() - 8
                         ));
                     }
-                    emit_array(&inflated[8..8 + inner], word, &mut out, names)?;
+                    emit_array(&inflated[8..8 + inner], order, &mut out, names)?;
                 }
                 // Compressed elements are not padded.
                 at = start + size;
@@ -133,18 +164,18 @@ fn uncompressed_arrays_within(
 /// struct, its numeric fields as arrays of their own.
 fn emit_array(
     data: &[u8],
-    word: impl Fn(&[u8]) -> u32 + Copy,
+    order: ByteOrder,
     out: &mut Vec<u8>,
     names: &mut Labels,
 ) -> Result<(), String> {
-    match array_head(data, word) {
+    match array_head(data, order) {
         Ok(head) if head.class == MX_STRUCT => {
             let name = String::from_utf8_lossy(head.name).into_owned();
-            flatten_struct(data, &head, &name, 0, word, out, names)
+            flatten_struct(data, &head, &name, 0, order, out, names)
         }
         // Any other array goes to `matfile` as it is (which reads it or says why not).
         _ => {
-            push_element(out, MI_MATRIX, word, &[data]);
+            push_element(out, MI_MATRIX, order, &[data]);
             Ok(())
         }
     }
@@ -162,23 +193,26 @@ struct ArrayHead<'a> {
     rest_at: usize,
 }
 
-fn array_head(data: &[u8], word: impl Fn(&[u8]) -> u32 + Copy) -> Result<ArrayHead<'_>, String> {
+fn array_head(data: &[u8], order: ByteOrder) -> Result<ArrayHead<'_>, String> {
     let malformed = || "a variable's header is malformed (truncated?)".to_string();
-    let (kind, flags, at) = subelement(data, 0, word)?;
+    let (kind, flags, at) = subelement(data, 0, order)?;
     if kind != MI_UINT32 || flags.len() < 8 {
         return Err(malformed());
     }
-    let (kind, dims, name_at) = subelement(data, at, word)?;
+    let (kind, dims, name_at) = subelement(data, at, order)?;
     if kind != MI_INT32 || dims.len() % 4 != 0 {
         return Err(malformed());
     }
-    let (kind, name, rest_at) = subelement(data, name_at, word)?;
+    let (kind, name, rest_at) = subelement(data, name_at, order)?;
     if kind != MI_INT8 {
         return Err(malformed());
     }
     Ok(ArrayHead {
-        class: word(&flags[..4]) & 0xff,
-        dims: dims.chunks_exact(4).map(|c| word(c) as usize).collect(),
+        class: order.u32(&flags[..4]) & 0xff,
+        dims: dims
+            .chunks_exact(4)
+            .map(|c| order.u32(c) as usize)
+            .collect(),
         name_at,
         name,
         rest_at,
@@ -188,14 +222,10 @@ fn array_head(data: &[u8], word: impl Fn(&[u8]) -> u32 + Copy) -> Result<ArrayHe
 /// One subelement at `at`: (type, data, offset of the next one). Handles the small data
 /// element format (type and size in the first word's halves, up to 4 bytes of data in the
 /// tag itself).
-fn subelement(
-    buf: &[u8],
-    at: usize,
-    word: impl Fn(&[u8]) -> u32,
-) -> Result<(u32, &[u8], usize), String> {
+fn subelement(buf: &[u8], at: usize, order: ByteOrder) -> Result<(u32, &[u8], usize), String> {
     let truncated = || format!("a variable is truncated at byte {at} of its data");
     let tag = buf.get(at..at + 8).ok_or_else(truncated)?;
-    let first = word(&tag[..4]);
+    let first = order.u32(&tag[..4]);
     if first >> 16 != 0 {
         let size = (first >> 16) as usize;
         if size > 4 {
@@ -203,7 +233,7 @@ fn subelement(
         }
         return Ok((first & 0xffff, &tag[4..4 + size], at + 8));
     }
-    let size = word(&tag[4..]) as usize;
+    let size = order.u32(&tag[4..]) as usize;
     let start = at + 8;
     let data = start
         .checked_add(size)
@@ -220,16 +250,16 @@ fn flatten_struct(
     head: &ArrayHead<'_>,
     name: &str,
     depth: usize,
-    word: impl Fn(&[u8]) -> u32 + Copy,
+    order: ByteOrder,
     out: &mut Vec<u8>,
     labels: &mut Labels,
 ) -> Result<(), String> {
     if depth >= MAX_STRUCT_DEPTH {
         return Ok(());
     }
-    let (_, length, at) = subelement(data, head.rest_at, word)?;
-    let length = length.get(..4).map_or(0, |b| word(b) as usize);
-    let (_, names, mut at) = subelement(data, at, word)?;
+    let (_, length, at) = subelement(data, head.rest_at, order)?;
+    let length = length.get(..4).map_or(0, |b| order.u32(b) as usize);
+    let (_, names, mut at) = subelement(data, at, order)?;
     // No fields, no data (and no loop over a struct array's declared elements: every
     // element's fields are read from the data, so their number is bounded by its length).
     if length == 0 || names.is_empty() {
@@ -249,7 +279,7 @@ fn flatten_struct(
         .ok_or_else(|| format!("struct '{name}' declares too many elements"))?;
     for i in 0..count {
         for field in &fields {
-            let (kind, value, next) = subelement(data, at, word)?;
+            let (kind, value, next) = subelement(data, at, order)?;
             at = next;
             if kind != MI_MATRIX || value.is_empty() {
                 continue;
@@ -260,22 +290,22 @@ fn flatten_struct(
                 format!("{name}({})", i + 1)
             };
             let path = format!("{element}.{field}");
-            let child = array_head(value, word)?;
+            let child = array_head(value, order)?;
             if child.class == MX_STRUCT {
-                flatten_struct(value, &child, &path, depth + 1, word, out, labels)?;
+                flatten_struct(value, &child, &path, depth + 1, order, out, labels)?;
             } else if child.class == MX_CHAR && field == "Name" {
-                if let Some(text) = char_text(value, &child, word) {
+                if let Some(text) = char_text(value, &child, order) {
                     labels.push((element, text));
                 }
             } else if MX_NUMERIC.contains(&child.class) {
                 // The field's array under its path's name: flags and dimensions, the new
                 // name, then its data as stored.
                 let mut name_element = Vec::new();
-                push_element(&mut name_element, MI_INT8, word, &[path.as_bytes()]);
+                push_element(&mut name_element, MI_INT8, order, &[path.as_bytes()]);
                 push_element(
                     out,
                     MI_MATRIX,
-                    word,
+                    order,
                     &[
                         &value[..child.name_at],
                         &name_element,
@@ -290,22 +320,12 @@ fn flatten_struct(
 
 /// The text of a char array (UTF-16 or 8-bit code units), at most 64 characters; `None`
 /// when its data is not text.
-fn char_text(data: &[u8], head: &ArrayHead<'_>, word: impl Fn(&[u8]) -> u32) -> Option<String> {
-    let (kind, units, _) = subelement(data, head.rest_at, &word).ok()?;
+fn char_text(data: &[u8], head: &ArrayHead<'_>, order: ByteOrder) -> Option<String> {
+    let (kind, units, _) = subelement(data, head.rest_at, order).ok()?;
     let text = match kind {
         // miUINT16, miUTF16: two bytes a unit in the file's byte order.
         4 | 17 => {
-            let little = word(&1u32.to_le_bytes()) == 1;
-            let u: Vec<u16> = units
-                .chunks_exact(2)
-                .map(|c| {
-                    if little {
-                        u16::from_le_bytes([c[0], c[1]])
-                    } else {
-                        u16::from_be_bytes([c[0], c[1]])
-                    }
-                })
-                .collect();
+            let u: Vec<u16> = units.chunks_exact(2).map(|c| order.u16(c)).collect();
             String::from_utf16_lossy(&u)
         }
         // miINT8, miUINT8, miUTF8.
@@ -316,19 +336,11 @@ fn char_text(data: &[u8], head: &ArrayHead<'_>, word: impl Fn(&[u8]) -> u32) -> 
 }
 
 /// Appends a data element of type `kind` whose data is the concatenation of `parts`,
-/// padded to 8 bytes, in the file's byte order (`word` tells it: it reads 1 as 1).
-fn push_element(out: &mut Vec<u8>, kind: u32, word: impl Fn(&[u8]) -> u32, parts: &[&[u8]]) {
-    let little = word(&1u32.to_le_bytes()) == 1;
-    let bytes = |v: u32| {
-        if little {
-            v.to_le_bytes()
-        } else {
-            v.to_be_bytes()
-        }
-    };
+/// padded to 8 bytes, in the file's byte order.
+fn push_element(out: &mut Vec<u8>, kind: u32, order: ByteOrder, parts: &[&[u8]]) {
     let size: usize = parts.iter().map(|p| p.len()).sum();
-    out.extend_from_slice(&bytes(kind));
-    out.extend_from_slice(&bytes(size as u32));
+    out.extend_from_slice(&order.bytes(kind));
+    out.extend_from_slice(&order.bytes(size as u32));
     for p in parts {
         out.extend_from_slice(p);
     }
