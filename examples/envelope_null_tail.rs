@@ -28,7 +28,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use serde_json::json;
 
-const FAULTS: [FaultKind; 3] = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+const FAULTS: [FaultKind; 3] = FaultKind::ALL;
 const LEVELS: [f64; 3] = [4.0, 8.0, 12.0];
 
 /// The six envelope scores (whole band, then band search; inner, outer, ball) of one noise

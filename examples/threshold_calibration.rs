@@ -72,10 +72,7 @@ fn pipeline_scores(
                 let Some(ev) = r.method(*method) else {
                     continue;
                 };
-                for (k, kind) in [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
-                    .iter()
-                    .enumerate()
-                {
+                for (k, kind) in FaultKind::ALL.iter().enumerate() {
                     out[3 * m + k] = ev.fault(*kind).map_or(0.0, |f| f.score);
                 }
             }

@@ -262,7 +262,7 @@ pub fn fused_figure(
             fp,
         )));
     }
-    let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+    let kinds = FaultKind::ALL;
     // Thresholds other than the calibrated defaults came from a healthy recording.
     let own_thresholds = report.methods.iter().any(|m| {
         m.faults

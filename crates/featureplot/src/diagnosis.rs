@@ -61,6 +61,9 @@ pub enum FaultKind {
 }
 
 impl FaultKind {
+    /// Every fault, in the order the pipeline reports them.
+    pub const ALL: [FaultKind; 3] = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+
     /// The snake-case name (`inner_race`, `outer_race`, `ball`).
     pub fn name(self) -> &'static str {
         match self {

@@ -49,7 +49,7 @@ use crate::spectral::squared_envelope_spectrum;
 pub const TEXTBOOK_BAND_HZ: (f64, f64) = (2_000.0, 8_000.0);
 
 /// The faults in the order of [`TextbookLines::lines`].
-pub const FAULTS: [FaultKind; 3] = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+pub const FAULTS: [FaultKind; 3] = FaultKind::ALL;
 
 /// The textbook squared-envelope method for one bearing (see the [module](self) docs).
 #[derive(Debug, Clone, PartialEq)]

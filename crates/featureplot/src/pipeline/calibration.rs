@@ -122,7 +122,7 @@ impl BearingDiagnosis {
             }
         };
         // Thresholds' arrays are indexed as `fault_index`: inner race, outer race, ball.
-        let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
+        let kinds = FaultKind::ALL;
         let thresholds = Thresholds {
             envelope_whitened: std::array::from_fn(|i| {
                 threshold(Method::EnvelopeWhitened, kinds[i], max.envelope_whitened[i])

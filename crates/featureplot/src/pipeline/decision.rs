@@ -132,32 +132,31 @@ pub fn decide(
     methods: &[MethodEvidence],
     own_margin: impl Fn(Method, FaultKind, FaultKind) -> Option<f64>,
 ) -> Decision {
-    let mut faults: Vec<FaultDecision> =
-        [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
-            .into_iter()
-            .map(|kind| {
-                let mut best = (Method::EnvelopeWhitened, 0.0f64);
-                let mut detected_by = Vec::new();
-                for m in methods {
-                    if let Some(f) = m.fault(kind) {
-                        if f.margin > best.1 {
-                            best = (m.method, f.margin);
-                        }
-                        if f.margin >= 1.0 {
-                            detected_by.push(m.method);
-                        }
+    let mut faults: Vec<FaultDecision> = FaultKind::ALL
+        .into_iter()
+        .map(|kind| {
+            let mut best = (Method::EnvelopeWhitened, 0.0f64);
+            let mut detected_by = Vec::new();
+            for m in methods {
+                if let Some(f) = m.fault(kind) {
+                    if f.margin > best.1 {
+                        best = (m.method, f.margin);
+                    }
+                    if f.margin >= 1.0 {
+                        detected_by.push(m.method);
                     }
                 }
-                FaultDecision {
-                    kind,
-                    margin: best.1,
-                    method: best.0,
-                    detected_by,
-                    own_margin: best.1,
-                    reported: false,
-                }
-            })
-            .collect();
+            }
+            FaultDecision {
+                kind,
+                margin: best.1,
+                method: best.0,
+                detected_by,
+                own_margin: best.1,
+                reported: false,
+            }
+        })
+        .collect();
     faults.sort_by(|a, b| b.margin.total_cmp(&a.margin));
     if faults[0].margin < 1.0 {
         return Decision {

@@ -530,7 +530,7 @@ impl BearingDiagnosis {
             methods.push(MethodEvidence {
                 method: Method::FeaturePlot,
                 band_hz: None,
-                faults: [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball]
+                faults: FaultKind::ALL
                     .into_iter()
                     .filter_map(|k| r.diagnosis.indicator(k).map(|i| (k, i)))
                     .map(|(kind, i)| MethodFault {
@@ -572,10 +572,9 @@ impl BearingDiagnosis {
         let decision = decide(&methods, own);
         let mut table: pieces::OwnTable = Vec::new();
         if own_table {
-            let kinds = [FaultKind::InnerRace, FaultKind::OuterRace, FaultKind::Ball];
             for m in pieces::ENVELOPE_METHODS {
-                for weak in kinds {
-                    for strong in kinds.into_iter().filter(|&k| k != weak) {
+                for weak in FaultKind::ALL {
+                    for strong in FaultKind::ALL.into_iter().filter(|&k| k != weak) {
                         table.push((m, weak, strong, own(m, weak, strong)));
                     }
                 }
