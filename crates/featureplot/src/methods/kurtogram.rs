@@ -148,15 +148,59 @@ fn prototype(taps: usize, fc: f64) -> Vec<f64> {
 
 /// The prototypes of the tree's filters: p₂ (the binary split) and p₃ (the ternary one).
 struct Bank {
-    binary: Vec<f64>,
-    ternary: Vec<f64>,
+    binary: Split,
+    ternary: Split,
 }
 
 impl Bank {
     fn new() -> Self {
         Self {
-            binary: prototype(BINARY_TAPS, 1.0 / 8.0),
-            ternary: prototype(TERNARY_TAPS, 1.0 / 12.0),
+            binary: Split::new(&prototype(BINARY_TAPS, 1.0 / 8.0), 2),
+            ternary: Split::new(&prototype(TERNARY_TAPS, 1.0 / 12.0), 3),
+        }
+    }
+}
+
+/// One split of the tree into D children, as [`Phases::split`] applies it: the prototype's
+/// taps sorted by phase and residue, and the children's rotations (see there).
+struct Split {
+    /// D.
+    factor: usize,
+    /// Each tap's phase q, shift s, residue r = n mod 2D and signed coefficient.
+    taps: Vec<(usize, usize, usize, f64)>,
+    /// Child j's rotation of residue r, e^{j2π(2j+1)r/(4D)}, as (re, im).
+    rotation: Vec<Vec<(f64, f64)>>,
+}
+
+impl Split {
+    fn new(proto: &[f64], d: usize) -> Self {
+        let h = 2 * d;
+        let taps = proto
+            .iter()
+            .enumerate()
+            .map(|(n, &c)| {
+                let q = (d - n % d) % d;
+                let sign = if (n / h) % 2 == 0 { 1.0 } else { -1.0 };
+                (q, (n + q) / d, n % h, sign * c)
+            })
+            .collect();
+        let rotation = (0..d)
+            .map(|j| {
+                (0..h)
+                    .map(|r| {
+                        let z = Complex64::from_polar(
+                            1.0,
+                            2.0 * std::f64::consts::PI * ((2 * j + 1) * r) as f64 / (4 * d) as f64,
+                        );
+                        (z.re, z.im)
+                    })
+                    .collect()
+            })
+            .collect();
+        Self {
+            factor: d,
+            taps,
+            rotation,
         }
     }
 }
@@ -175,19 +219,14 @@ impl Node {
         self.re.len()
     }
 
-    /// Kurtosis of the node's complex envelope, as [`complex_kurtosis`].
+    /// Kurtosis of a child's complex envelope, as [`complex_kurtosis`] (the root, a real
+    /// node, has the real kurtosis of level 0 instead).
     fn kurtosis(&self) -> f64 {
         let (mut m2, mut m4) = (0.0, 0.0);
-        let mut add = |p: f64| {
+        for (&a, &b) in self.re.iter().zip(&self.im) {
+            let p = a * a + b * b;
             m2 += p;
             m4 += p * p;
-        };
-        if self.real {
-            self.re.iter().for_each(|&a| add(a * a));
-        } else {
-            for (&a, &b) in self.re.iter().zip(&self.im) {
-                add(a * a + b * b);
-            }
         }
         moments_kurtosis(self.len(), m2, m4)
     }
@@ -241,35 +280,14 @@ impl<'a> Phases<'a> {
     /// s = (n + q)/D, so every tap adds a contiguous run of one phase to a contiguous run of
     /// v_r (loops over arrays of reals, which the compiler vectorises), a block of outputs
     /// at a time so that the v_r stay in the L1 cache.
-    fn split(&self, proto: &[f64]) -> Vec<Node> {
+    fn split(&self, split: &Split) -> Vec<Node> {
         const BLOCK: usize = 256;
         let d = self.factor;
+        debug_assert_eq!(d, split.factor);
         let h = 2 * d;
         let real = self.node.real;
         let out_len = self.node.len().div_ceil(d);
-        // Each tap's phase, shift, residue and signed coefficient.
-        let taps: Vec<(usize, usize, usize, f64)> = proto
-            .iter()
-            .enumerate()
-            .map(|(n, &c)| {
-                let q = (d - n % d) % d;
-                let sign = if (n / h) % 2 == 0 { 1.0 } else { -1.0 };
-                (q, (n + q) / d, n % h, sign * c)
-            })
-            .collect();
-        let rotation: Vec<Vec<(f64, f64)>> = (0..d)
-            .map(|j| {
-                (0..h)
-                    .map(|r| {
-                        let z = Complex64::from_polar(
-                            1.0,
-                            2.0 * std::f64::consts::PI * ((2 * j + 1) * r) as f64 / (4 * d) as f64,
-                        );
-                        (z.re, z.im)
-                    })
-                    .collect()
-            })
-            .collect();
+        let (taps, rotation) = (&split.taps, &split.rotation);
         let mut children: Vec<Node> = (0..d)
             .map(|_| Node {
                 re: vec![0.0; out_len],
@@ -283,7 +301,7 @@ impl<'a> Phases<'a> {
             let len = end - start;
             vr.fill(0.0);
             vi.fill(0.0);
-            for &(q, s, r, c) in &taps {
+            for &(q, s, r, c) in taps {
                 let lo = start.max(s);
                 if lo >= end {
                     continue;
@@ -299,7 +317,7 @@ impl<'a> Phases<'a> {
                     }
                 }
             }
-            for (child, rot) in children.iter_mut().zip(&rotation) {
+            for (child, rot) in children.iter_mut().zip(rotation) {
                 let (yr, yi) = (&mut child.re[start..end], &mut child.im[start..end]);
                 for (r, &(cr, ci)) in rot.iter().enumerate() {
                     let ar = &vr[r * BLOCK..r * BLOCK + len];
@@ -399,14 +417,14 @@ pub fn kurtogram(signal: &[f64], fs: f64, levels: usize) -> Result<Kurtogram, Fe
         // Binary split: level k + 1.
         let children: Vec<Node> = nodes
             .iter()
-            .flat_map(|c| Phases::new(c, 2).split(&bank.binary))
+            .flat_map(|c| Phases::new(c, bank.binary.factor).split(&bank.binary))
             .collect();
         // Ternary split of level k: level k + log2(3), while it stays within the depth.
         let third_level = k as f64 + 3f64.log2();
         if third_level <= levels as f64 {
             let thirds: Vec<f64> = nodes
                 .iter()
-                .flat_map(|c| Phases::new(c, 3).split(&bank.ternary))
+                .flat_map(|c| Phases::new(c, bank.ternary.factor).split(&bank.ternary))
                 .map(|child| child.kurtosis())
                 .collect();
             rows.push(KurtogramLevel {
