@@ -216,3 +216,35 @@ fn welch_names_a_segment_too_short_as_the_segment() {
         FeatureError::SignalTooShort { len: 10, min: 16 }
     ));
 }
+
+#[test]
+fn a_speed_wander_outside_its_range_is_refused_with_its_value() {
+    let base =
+        featureplot::SyntheticBearing::new(BearingKinematics::skf_6205(), 29.95, 12_000.0, 1.0);
+    for (wander, name, value) in [
+        ((0.5, 20.0), "speed wander", 0.5),
+        ((-0.01, 20.0), "speed wander", -0.01),
+        ((f64::NAN, 20.0), "speed wander", f64::NAN),
+        ((0.01, 0.0), "speed wander period (s)", 0.0),
+        (
+            (0.01, f64::INFINITY),
+            "speed wander period (s)",
+            f64::INFINITY,
+        ),
+    ] {
+        let mut s = base.clone();
+        s.speed_wander = Some(wander);
+        match s.generate().unwrap_err() {
+            FeatureError::InvalidSetting {
+                name: n, value: v, ..
+            } => {
+                assert_eq!(n, name);
+                assert!(
+                    v == value || (v.is_nan() && value.is_nan()),
+                    "{v} vs {value}"
+                );
+            }
+            e => panic!("{wander:?}: {e:?}"),
+        }
+    }
+}

@@ -282,3 +282,36 @@ fn a_long_record_whose_speed_wanders_is_diagnosed_in_pieces() {
         assert_eq!((p.count, p.seconds), (4, 10.0));
     }
 }
+
+#[test]
+fn the_speed_wander_sets_the_impact_rate() {
+    // A quiet record (no noise, no shaft harmonics, no jitter) of an outer-race fault at
+    // 192 kHz whose speed wanders by ± 5 % over 2 s: the rate between consecutive impacts is
+    // BPFO · (1 + w sin(2π t/P)) at their midpoint (the closed form of the rotation time's
+    // derivative), to within the onsets' one-sample quantisation (about 0.06 %).
+    let (fs, w, period) = (192_000.0, 0.05, 2.0);
+    let bearing = BearingKinematics::skf_6205();
+    let mut s = SyntheticBearing::new(bearing, SHAFT, fs, 4.0)
+        .with_fault(FaultKind::OuterRace, 1.0)
+        .with_noise(0.0);
+    s.shaft_harmonics.clear();
+    s.jitter = 0.0;
+    s.resonance_hz = 20_000.0;
+    s.speed_wander = Some((w, period));
+    let x = s.generate().unwrap();
+    let bpfo = s.fault_frequencies().unwrap().bpfo_hz;
+    // Onsets: the first non-zero sample after a silent stretch.
+    let onsets: Vec<f64> = (1..x.len())
+        .filter(|&i| x[i] != 0.0 && x[i.saturating_sub(20)..i].iter().all(|&v| v == 0.0))
+        .map(|i| i as f64 / fs)
+        .collect();
+    assert!(onsets.len() > 400, "{}", onsets.len());
+    let mut worst: f64 = 0.0;
+    for pair in onsets.windows(2) {
+        let rate = 1.0 / (pair[1] - pair[0]);
+        let mid = 0.5 * (pair[0] + pair[1]);
+        let want = bpfo * (1.0 + w * (std::f64::consts::TAU * mid / period).sin());
+        worst = worst.max((rate / want - 1.0).abs());
+    }
+    assert!(worst < 2e-3, "worst relative rate error {worst}");
+}
