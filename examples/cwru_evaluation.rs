@@ -111,12 +111,7 @@ fn evaluate(
             .filter(|x| x.1 >= 1.0)
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|x| x.0);
-        let verdict = match best {
-            None => Verdict::Healthy,
-            Some(FaultKind::InnerRace) => Verdict::InnerRace,
-            Some(FaultKind::OuterRace) => Verdict::OuterRace,
-            Some(FaultKind::Ball) => Verdict::Ball,
-        };
+        let verdict = best.map_or(Verdict::Healthy, Verdict::from);
         as_diagnosis(verdict, &margins)
     };
     let fp = analysis

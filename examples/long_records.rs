@@ -76,12 +76,7 @@ fn main() {
         .collect();
 
     let name = |f: Option<FaultKind>| f.map_or("healthy", FaultKind::name);
-    let want = |f: Option<FaultKind>| match f {
-        None => Verdict::Healthy,
-        Some(FaultKind::InnerRace) => Verdict::InnerRace,
-        Some(FaultKind::OuterRace) => Verdict::OuterRace,
-        Some(FaultKind::Ball) => Verdict::Ball,
-    };
+    let want = |f: Option<FaultKind>| f.map_or(Verdict::Healthy, Verdict::from);
     let mut rows = Vec::new();
     let mut panels = Vec::new();
     let mut json_rows = Vec::new();

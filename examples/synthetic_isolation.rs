@@ -61,11 +61,7 @@ impl Case {
     }
 
     fn expected(&self) -> Verdict {
-        match self.kind {
-            FaultKind::InnerRace => Verdict::InnerRace,
-            FaultKind::OuterRace => Verdict::OuterRace,
-            FaultKind::Ball => Verdict::Ball,
-        }
+        self.kind.into()
     }
 
     fn diagnose(&self, duration_s: f64) -> Outcome {

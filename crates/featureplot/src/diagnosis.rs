@@ -350,6 +350,17 @@ impl Verdict {
     }
 }
 
+impl From<FaultKind> for Verdict {
+    /// The verdict of that fault alone.
+    fn from(kind: FaultKind) -> Self {
+        match kind {
+            FaultKind::InnerRace => Verdict::InnerRace,
+            FaultKind::OuterRace => Verdict::OuterRace,
+            FaultKind::Ball => Verdict::Ball,
+        }
+    }
+}
+
 /// Threshold on the robust indicator above which a fault is detected.
 ///
 /// Calibrated on healthy signals only: `cargo run --release --example threshold_calibration`
@@ -560,9 +571,7 @@ pub fn diagnose_curve(
     let kinds: Vec<FaultKind> = reported.iter().filter_map(|i| i.kind).collect();
     let verdict = match kinds.as_slice() {
         [] => Verdict::Healthy,
-        [FaultKind::InnerRace] => Verdict::InnerRace,
-        [FaultKind::OuterRace] => Verdict::OuterRace,
-        [FaultKind::Ball] => Verdict::Ball,
+        &[kind] => kind.into(),
         _ => Verdict::Multiple,
     };
     let severity = if reported.is_empty() {

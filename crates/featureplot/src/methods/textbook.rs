@@ -213,11 +213,7 @@ impl TextbookThresholds {
             std::array::from_fn(|i| lines.lines[i].indicator / self.thresholds[i]);
         let best = (0..3).max_by(|&a, &b| margins[a].total_cmp(&margins[b]));
         let verdict = match best {
-            Some(i) if margins[i] > 1.0 => match FAULTS[i] {
-                FaultKind::InnerRace => Verdict::InnerRace,
-                FaultKind::OuterRace => Verdict::OuterRace,
-                FaultKind::Ball => Verdict::Ball,
-            },
+            Some(i) if margins[i] > 1.0 => FAULTS[i].into(),
             _ => Verdict::Healthy,
         };
         (verdict, margins)

@@ -227,11 +227,7 @@ pub fn decide(
     let verdict = if reported.len() > 1 {
         Verdict::Multiple
     } else {
-        match strongest.kind {
-            FaultKind::InnerRace => Verdict::InnerRace,
-            FaultKind::OuterRace => Verdict::OuterRace,
-            FaultKind::Ball => Verdict::Ball,
-        }
+        strongest.kind.into()
     };
     Decision {
         verdict,
