@@ -220,6 +220,8 @@ pub fn fused_figure(
                     LineOffset::Harmonic => format!("{}x", l.harmonic),
                     LineOffset::MinusShaft => format!("{}x-fr", l.harmonic),
                     LineOffset::PlusShaft => format!("{}x+fr", l.harmonic),
+                    LineOffset::MinusTwoShaft => format!("{}x-2fr", l.harmonic),
+                    LineOffset::PlusTwoShaft => format!("{}x+2fr", l.harmonic),
                     LineOffset::MinusCage => format!("{}x-FTF", l.harmonic),
                     LineOffset::PlusCage => format!("{}x+FTF", l.harmonic),
                     LineOffset::Half => "BSF".to_string(),

@@ -6,10 +6,11 @@ and pipeline/decision.rs, not from the Rust code:
   band of the 1/3-binary tree (levels 0..4, at least 4.5 x the highest fault frequency wide);
   each line's power against the median within +-25 resolutions, p = e^-z (1 + L sqrt(pi z/3))
   for a window L resolutions wide (Rice); the comb's lines combined by Fisher's method
-  (scipy.special.gammaincc); every comb of a fault (inner race: with +-f_r sidebands and the
-  harmonics alone; outer race: the harmonics alone and with +-f_r sidebands, a rotating
+  (scipy.special.gammaincc); every comb of a fault (inner race: with +-f_r sidebands, the
+  harmonics alone, and with +-f_r and +-2 f_r, a load zone's; outer race: the harmonics alone and with +-f_r sidebands, a rotating
   load; ball: with +-FTF sidebands and BSF, the harmonics alone, the cage comb)
-  scored and the best kept, less log2(combs); no line window uses the bins within one
+  scored and the best kept, less log2(combs); a sideband's amplitude at most
+  (h f / f_sb)^2 times its harmonic's (1 above it); no line window uses the bins within one
   resolution of 1x and 2x the candidate's shaft frequency (the machine's own lines);
   -log2 p less log2(independent fundamentals) less log2(bands); each fault scored beside
   the shaft's own lines: where a spectrum holds the comb of shaft harmonics 3.. (at the speed
@@ -17,7 +18,7 @@ and pipeline/decision.rs, not from the Rust code:
   range with each line capped at 10 bits) of >= 20 bits, also without the windows of every
   line the fault explains, the fault is scored without the windows of the shaft's harmonics;
   threshold 20 bits; the primary fault the one keeping its support without the other
-  detected faults' lines (when none does, the largest margin among the faults each of whose
+  detected faults' lines (each line's interval widened to its skirt, w sqrt(R - 1)) (when none does, the largest margin among the faults each of whose
   comb harmonics alone reaches the threshold, else the largest margin); a second fault
   reported with own margin >= 1 and >= 1/4 of the first.
 
@@ -169,18 +170,22 @@ def combs(kind, count=0):
         # a static load: the harmonics; a load turning with the shaft (unbalance): +- f_r
         return [harmonics, shaft_sidebands]
     if kind == "inner":
-        return [shaft_sidebands, harmonics]
+        # a load zone's strikes: +- f_r and +- 2 f_r (the zone's second harmonic)
+        load_zone = [(h, o) for h in (1, 2, 3) for o in ("h", "-fr", "+fr", "-2fr", "+2fr")]
+        return [shaft_sidebands, harmonics, load_zone]
     return [[(h, o) for h in (1, 2, 3) for o in ("h", "-c", "+c")] + [(1, "half")],
             harmonics, [(h, "cage") for h in (1, 2, 3)]]
 
 
 def line_freq(h, o, f, sr, cr):
-    return {"h": h * f, "-fr": h * f - sr * f, "+fr": h * f + sr * f, "-c": h * f - cr * f,
+    return {"h": h * f, "-fr": h * f - sr * f, "+fr": h * f + sr * f,
+            "-2fr": h * f - 2 * sr * f, "+2fr": h * f + 2 * sr * f, "-c": h * f - cr * f,
             "+c": h * f + cr * f, "half": 0.5 * f, "cage": h * cr * f}[o]
 
 
 def line_rate(h, o, sr, cr):
-    return abs({"h": h, "-fr": h - sr, "+fr": h + sr, "-c": h - cr, "+c": h + cr,
+    return abs({"h": h, "-fr": h - sr, "+fr": h + sr, "-2fr": h - 2 * sr, "+2fr": h + 2 * sr,
+                "-c": h - cr, "+c": h + cr,
                 "half": 0.5, "cage": h * cr}[o])
 
 
@@ -202,14 +207,12 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
     if not cs[0]:
         return None
     for comb in cs:
-        comb = [l for l in comb if not (l[1] in ("-fr", "+fr") and sr * lo < 2 * res)
+        comb = [l for l in comb if not (l[1] in ("-fr", "+fr", "-2fr", "+2fr") and sr * lo < 2 * res)
                 and not (l[1] in ("-c", "+c") and cr * lo < 2 * res)
                 and not (l[1] == "cage" and cr * lo < 4 * res)]
         top = max(line_rate(h, o, sr, cr) for h, o in comb)
         df = 0.5 * max(LINE_TOL * lo, res / top)
         cand = np.minimum(lo + np.arange(int(np.ceil((hi - lo) / df)) + 1) * df, hi)
-        total = np.zeros_like(cand)
-        used = np.zeros_like(cand)
         per_line = []
         zmask = z.copy()
         freqs = np.arange(len(z)) * step
@@ -228,31 +231,63 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
             k1 = np.minimum(np.floor((fl + hw) / step), len(z) - 1).astype(int)
             ok = (fl > 0) & (fl < (len(z) - 1) * step)
             zz = np.full(len(cand), -np.inf)
+            kb = np.zeros(len(cand), int)  # the bin measured
             for i in np.nonzero(ok)[0]:
                 # 1x and 2x of this candidate's shaft frequency (+- one resolution) are
                 # the machine's lines, not the fault's.
                 fr = sr * cand[i]
                 if k1[i] >= k0[i]:
+                    first = k0[i]
                     seg = zmask[k0[i]: k1[i] + 1].copy()
                     fs_ = freqs[k0[i]: k1[i] + 1]
                     mx = ismax[k0[i]: k1[i] + 1]
                 else:
-                    k = int(round(fl[i] / step))
-                    seg, fs_ = zmask[k: k + 1].copy(), freqs[k: k + 1]
+                    first = int(round(fl[i] / step))
+                    seg, fs_ = zmask[first: first + 1].copy(), freqs[first: first + 1]
                     mx = np.ones(1, bool)
                 for n in SHAFT_LINES:
                     seg[(fs_ >= n * fr - res) & (fs_ <= n * fr + res)] = -np.inf
-                peaks = np.where(mx, seg, -np.inf)
+                # the largest local maximum of the spectrum (its amplitude, not its ratio to
+                # the floor) among the usable bins, scored against the floor there
+                amp = E[first: first + len(seg)]
+                usable = np.isfinite(seg)
+                peaks = np.where(mx & usable, amp, -np.inf)
                 if np.isfinite(peaks.max()):
-                    zz[i] = peaks.max()
-                elif np.isfinite(seg.max()):
-                    zz[i] = 0.0  # no maximum in the window: a line without evidence
+                    j = int(np.argmax(peaks))
+                    zz[i], kb[i] = seg[j], first + j
+                elif usable.any():
+                    # no maximum in the window: a line without evidence, measured at the
+                    # window's highest usable bin
+                    j = int(np.argmax(np.where(usable, amp, -np.inf)))
+                    zz[i], kb[i] = 0.0, first + j
             valid = ok & np.isfinite(zz)
             zpos = np.where(valid, np.maximum(zz, 0), 0.0)
+            per_line.append([h, o, zpos, fl, valid, kb, L])
+        # A sideband's amplitude is at most (h f / f_sb)^2 times its harmonic's (a
+        # non-negative modulation's sidebands are below its carrier; the envelope pulse's
+        # spectrum and a slip-broadened line's peak fall at most as 1/f each).
+        carriers = {h: e for e in per_line for (h, o) in [e[:2]] if o == "h"}
+        for e in per_line:
+            h, o, zpos, fl, valid, kb, L = e
+            if o not in ("-fr", "+fr", "-2fr", "+2fr", "-c", "+c") or h not in carriers:
+                continue
+            _, _, _, fc, vc, kc, _ = carriers[h]
+            both = valid & vc
+            allowance = np.maximum(fc / fl, 1.0) ** 2
+            most = allowance * E[kc]
+            over = both & (E[kb] > most) & (zpos > 0)
+            floor_sb = E[kb] / np.sqrt(np.maximum(zpos, 1e-300) / LN2)
+            capped = LN2 * (most / floor_sb) ** 2
+            e[2] = np.where(over, capped, zpos)
+        total = np.zeros_like(cand)
+        used = np.zeros_like(cand)
+        out_lines = []
+        for h, o, zpos, fl, valid, kb, L in per_line:
             bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)
             total += np.where(valid, np.minimum(np.maximum(bits, 0), cap) * LN2, 0.0)
             used += valid
-            per_line.append((o, np.where(valid, np.maximum(bits, 0), 0.0), fl, valid))
+            out_lines.append((o, np.where(valid, np.maximum(bits, 0), 0.0), fl, valid))
+        per_line = out_lines
         s = np.array([fisher_bits(int(u), t) if u > 0 else 0.0 for u, t in zip(used, total)])
         j = int(np.argmax(s))
         val = s[j] - np.log2(max((hi - lo) * top / res, 1.0))
@@ -335,7 +370,7 @@ def beside_shaft(sp, search, shaft_search, excluded=()):
     if whole is None or whole[0] < THRESHOLD:
         return plain
     # without every line the fault explains (its harmonics 1-5 with their sidebands)
-    own = score(*sp, shaft, list(excluded) + explained(search, plain[1], res), cap)
+    own = score(*sp, shaft, list(excluded) + explained(search, plain[1], sp), cap)
     if own is None or own[0] < THRESHOLD:
         return plain
     f0 = own[1]
@@ -349,7 +384,29 @@ def weakest_harmonic(lines):
     return min((b for o, b in lines if o in ("h", "cage")), default=0.0)
 
 
-def explained(search, f, res):
+def footprint(sp, lo, hi):
+    """(lo, hi) widened to the skirt of the strongest line in it: its power R times the
+    floor, half of it at a distance w (at least half a resolution) from the peak, falling
+    as 1/df^2, stays above the floor out to w sqrt(R - 1) (envelope.rs, footprint)."""
+    step, z, res, E = sp
+    k0 = max(int(np.ceil(lo / step)), 1)
+    k1 = min(int(np.floor(hi / step)), len(E) - 1)
+    if k1 < k0:
+        return lo, hi
+    k = k0 + int(np.argmax(E[k0: k1 + 1]))
+    ratio = z[k] / LN2
+    if ratio <= 1:
+        return lo, hi
+    below = E * E < 0.5 * E[k] * E[k]
+    right = next((j - k for j in range(k + 1, len(E)) if below[j]), len(E) - k)
+    left = next((k - j for j in range(k - 1, -1, -1) if below[j]), k)
+    w = max(max(right, left) * step, 0.5 * res)
+    reach = w * np.sqrt(ratio - 1)
+    return min(lo, k * step - reach), max(hi, k * step + reach)
+
+
+def explained(search, f, sp):
+    res = sp[2]
     kind, _, sr, cr = search
     fr, ftf = sr * f, cr * f
     orders = 4 if kind == "inner" else 2
@@ -372,7 +429,9 @@ def explained(search, f, res):
     # Each line's own window, its shaft/cage slip, and the fundamental's window carried to
     # the line's order.
     u = max(LINE_TOL * f, res)
-    return [(c - max(LINE_TOL * c, res) - x - c / f * u, c + max(LINE_TOL * c, res) + x + c / f * u)
+    # ... and widened to the footprint of the line found there.
+    return [footprint(sp, c - max(LINE_TOL * c, res) - x - c / f * u,
+                      c + max(LINE_TOL * c, res) + x + c / f * u)
             for c, x in out if c > 0]
 
 
@@ -416,7 +475,7 @@ def diagnose(x, fs, shaft_hz, g):
         for which, sp_i, c in (("whole", 0, 0.0), ("bands", margins[weak]["band"], cost)):
             sp = spectra[sp_i]
             f_strong = beside_shaft(sp, by_kind[strong], shaft_hz)[1]
-            ex = explained(by_kind[strong], f_strong, sp[2])
+            ex = explained(by_kind[strong], f_strong, sp)
             best = max(best, (beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0] - c) / THRESHOLD)
         return best
 

@@ -187,6 +187,36 @@ fn inner_race_faults_of_a_6203_are_inner_race() {
 }
 
 #[test]
+fn weak_inner_race_faults_of_a_6203_keep_their_load_zone_sidebands() {
+    // A fault on the inner race is struck hardest at the bottom of the load zone, once a
+    // turn: the synthetic strikes carry the weight cos^{3/2}(θ) over |θ| < 90°, and their
+    // squared envelope cos³(θ), whose Fourier series puts lines at BPFI ± 2 f_r of 0.60 of
+    // BPFI's (± f_r: 0.88). On a 6203 the outer race's comb with ± f_r sidebands fits those
+    // lines from a fundamental 2–3 % off BPFO (BPFI − 2 f_r = 2.95 f_r, BPFO = 3.05 f_r),
+    // and before the inner race's comb held them too, 5 of these 12 one-second records
+    // (weak faults, the given speed 1.3 % high) came out `outer_race`; now 1.
+    let bearing = BearingKinematics::skf_6203();
+    let (fs, shaft) = (12_000.0, 29.95);
+    let mut right = 0;
+    let mut verdicts = Vec::new();
+    for amplitude in [0.3, 0.5] {
+        for seed in 0..6u64 {
+            let x = SyntheticBearing::new(bearing, shaft, fs, 1.0)
+                .with_fault(FaultKind::InnerRace, amplitude)
+                .with_seed(seed)
+                .generate()
+                .unwrap();
+            let r = BearingDiagnosis::new(bearing, ShaftSpeed::nominal(shaft * 1.013))
+                .run(&x, fs)
+                .unwrap();
+            right += usize::from(r.verdict() == Verdict::InnerRace);
+            verdicts.push((amplitude, seed, r.verdict()));
+        }
+    }
+    assert!(right >= 10, "{right} of 12 inner_race: {verdicts:?}");
+}
+
+#[test]
 fn outer_race_faults_of_a_6203_are_not_ball_faults() {
     // 4·BPFO of a 6203 lies 2 % above the third harmonic of 2·BSF: a ball comb finds that one
     // strong line (its other harmonics at the noise floor) and outscores the outer race's own

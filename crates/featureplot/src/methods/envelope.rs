@@ -32,6 +32,21 @@
 //! record they fall inside the windows of nearby fault lines (the ball's cage harmonics
 //! 2·FTF and 3·FTF lie 0.2 f_r from 1×; a 0.2 s piece of a healthy recording read its 1×
 //! line as both and scored 25 bits as a ball fault).
+//!
+//! # Sidebands and their harmonic
+//!
+//! A fault's sidebands come from a modulation of its strikes that is never negative — the
+//! load on the defect as the shaft (inner race) or the cage (ball) carries it round, or a
+//! load that turns with the shaft (outer race) — and the squared envelope of strikes
+//! weighted by w(θ) ≥ 0 has at h·f + k·f_m the k-th Fourier coefficient of w², which is at
+//! most its mean, the harmonic's own line. So no sideband stands above its harmonic, except
+//! by the envelope pulse's spectrum (it falls with frequency, at most as 1/f) and a
+//! slip-broadened line's lower peak (its width grows with f, its peak falls at most as
+//! 1/f): a sideband at f_sb < h·f may reach (h·f / f_sb)² times the harmonic's amplitude,
+//! one above it no more than the harmonic. Each sideband is scored at no more than that:
+//! a comb whose harmonics sit at the noise floor and whose "sidebands" are another fault's
+//! strong lines (a 6203's BPFI − 2 f_r = 2.95 f_r beside BPFO = 3.05 f_r; the ZA-2115's
+//! BPFI − 2 f_r beside BPFO) scores only what its harmonics allow.
 
 use rustfft::num_complex::Complex64;
 
@@ -470,6 +485,10 @@ pub enum LineOffset {
     MinusShaft,
     /// h·f + f_r.
     PlusShaft,
+    /// h·f − 2 f_r (inner race: the load zone's second harmonic).
+    MinusTwoShaft,
+    /// h·f + 2 f_r.
+    PlusTwoShaft,
     /// h·f − FTF (ball: cage modulation).
     MinusCage,
     /// h·f + FTF.
@@ -533,8 +552,10 @@ pub const HARMONIC_COMB: [CombLine; 3] = [
 /// an unbalance's centrifugal force turning with the shaft, so the load zone swings once a
 /// turn and strikes on a fault at the zone's edge or outside it (3:00, 12:00) come in bursts
 /// once a turn (the same modulation an inner-race fault has;
-/// [`crate::SyntheticBearing::rotating_load`]). A fault's score is its best comb's, less
-/// log₂ of the number of combs tried.
+/// [`crate::SyntheticBearing::rotating_load`]). An inner-race fault has a third comb, its
+/// harmonics with ± f_r and ± 2 f_r: the load zone's second harmonic (for strikes weighted
+/// cos^{3/2}(θ) over |θ| < 90°, lines at ± 2 f_r of 0.60 of the harmonic's amplitude, at
+/// ± f_r 0.88). A fault's score is its best comb's, less log₂ of the number of combs tried.
 pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
     use LineOffset::*;
     // Harmonics 1–3 with ± f_r: an inner-race fault's lines, and an outer-race fault's under
@@ -550,6 +571,27 @@ pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
         line(3, MinusShaft),
         line(3, PlusShaft),
     ];
+    // Harmonics 1–3 with ± f_r and ± 2 f_r: an inner-race fault in a load zone. The strikes'
+    // squared envelope follows the load's cos^{3/2}(θ) squared over the zone (|θ| < 90° for
+    // a bearing without clearance), whose Fourier series gives the ± 2 f_r sidebands 0.60
+    // of the harmonic's amplitude (± f_r: 0.88, ± 3 f_r: 0.29).
+    const LOAD_ZONE_SIDEBANDS: [CombLine; 15] = [
+        line(1, Harmonic),
+        line(1, MinusShaft),
+        line(1, PlusShaft),
+        line(1, MinusTwoShaft),
+        line(1, PlusTwoShaft),
+        line(2, Harmonic),
+        line(2, MinusShaft),
+        line(2, PlusShaft),
+        line(2, MinusTwoShaft),
+        line(2, PlusTwoShaft),
+        line(3, Harmonic),
+        line(3, MinusShaft),
+        line(3, PlusShaft),
+        line(3, MinusTwoShaft),
+        line(3, PlusTwoShaft),
+    ];
     const BALL: [CombLine; 10] = [
         line(1, Harmonic),
         line(1, MinusCage),
@@ -563,7 +605,7 @@ pub fn fault_combs(kind: FaultKind) -> &'static [&'static [CombLine]] {
         line(1, Half),
     ];
     const OUTER_COMBS: [&[CombLine]; 2] = [&HARMONIC_COMB, &SHAFT_SIDEBANDS];
-    const INNER_COMBS: [&[CombLine]; 2] = [&SHAFT_SIDEBANDS, &HARMONIC_COMB];
+    const INNER_COMBS: [&[CombLine]; 3] = [&SHAFT_SIDEBANDS, &HARMONIC_COMB, &LOAD_ZONE_SIDEBANDS];
     const BALL_COMBS: [&[CombLine]; 3] = [&BALL, &HARMONIC_COMB, &CAGE_COMB];
     match kind {
         FaultKind::OuterRace => &OUTER_COMBS,
@@ -579,6 +621,8 @@ pub fn line_frequency(l: &CombLine, f: f64, fr: f64, ftf: f64) -> f64 {
         LineOffset::Harmonic => h,
         LineOffset::MinusShaft => h - fr,
         LineOffset::PlusShaft => h + fr,
+        LineOffset::MinusTwoShaft => h - 2.0 * fr,
+        LineOffset::PlusTwoShaft => h + 2.0 * fr,
         LineOffset::MinusCage => h - ftf,
         LineOffset::PlusCage => h + ftf,
         LineOffset::Half => 0.5 * f,
@@ -593,6 +637,8 @@ fn line_rate(l: &CombLine, search: &CombSearch) -> f64 {
         LineOffset::Harmonic => h,
         LineOffset::MinusShaft => h - search.shaft_ratio,
         LineOffset::PlusShaft => h + search.shaft_ratio,
+        LineOffset::MinusTwoShaft => h - 2.0 * search.shaft_ratio,
+        LineOffset::PlusTwoShaft => h + 2.0 * search.shaft_ratio,
         LineOffset::MinusCage => h - search.cage_ratio,
         LineOffset::PlusCage => h + search.cage_ratio,
         LineOffset::Half => 0.5,
@@ -685,6 +731,50 @@ pub fn score_fault(
         })
 }
 
+/// Whether a line is a modulation sideband of its harmonic.
+fn is_sideband(offset: LineOffset) -> bool {
+    matches!(
+        offset,
+        LineOffset::MinusShaft
+            | LineOffset::PlusShaft
+            | LineOffset::MinusTwoShaft
+            | LineOffset::PlusTwoShaft
+            | LineOffset::MinusCage
+            | LineOffset::PlusCage
+    )
+}
+
+/// Limits each sideband's amplitude by its harmonic's (see the module documentation,
+/// "Sidebands and their harmonic"): at most (h·f / f_sb)² times the harmonic's measured
+/// amplitude, its bits recomputed against its own floor and window. A sideband whose
+/// harmonic was not measured (beyond the spectrum, or excluded) keeps its bits.
+fn cap_sidebands(lines: &mut [LineEvidence], spectrum: &EnvelopeSpectrum) {
+    for i in 0..lines.len() {
+        let (h, offset) = (lines[i].harmonic, lines[i].offset);
+        let Some(sb) = lines[i].line.filter(|_| is_sideband(offset)) else {
+            continue;
+        };
+        let Some(carrier) = lines
+            .iter()
+            .find(|c| c.harmonic == h && c.offset == LineOffset::Harmonic)
+            .and_then(|c| c.line)
+        else {
+            continue;
+        };
+        let allowance = (carrier.expected_hz / sb.expected_hz).max(1.0).powi(2);
+        let most = allowance * carrier.amplitude;
+        if sb.amplitude <= most || sb.floor <= 0.0 {
+            continue;
+        }
+        let ratio = most / sb.floor;
+        let widths = 2.0 * line_half_width(spectrum, sb.expected_hz) / spectrum.resolution_hz;
+        lines[i].line = Some(LineMeasurement {
+            bits: window_max_bits(std::f64::consts::LN_2 * ratio * ratio, widths).min(sb.bits),
+            ..sb
+        });
+    }
+}
+
 /// One comb's best fundamental; `None` when the record resolves none of its lines. Each
 /// line adds at most `cap` bits to the combination (a comb that must be regular rather
 /// than carried by a few strong lines; `f64::INFINITY` for a fault's).
@@ -700,7 +790,10 @@ pub(crate) fn score_comb(
     let min_offset = MIN_SIDEBAND_RESOLUTIONS * res;
     let ftf = search.cage_ratio * lo;
     let resolvable = |l: &CombLine| match l.offset {
-        LineOffset::MinusShaft | LineOffset::PlusShaft => search.shaft_ratio * lo >= min_offset,
+        LineOffset::MinusShaft
+        | LineOffset::PlusShaft
+        | LineOffset::MinusTwoShaft
+        | LineOffset::PlusTwoShaft => search.shaft_ratio * lo >= min_offset,
         LineOffset::MinusCage | LineOffset::PlusCage => ftf >= min_offset,
         LineOffset::Cage => ftf >= 2.0 * min_offset,
         LineOffset::Harmonic | LineOffset::Half => true,
@@ -724,8 +817,6 @@ pub(crate) fn score_comb(
         let fr = search.shaft_ratio * f;
         let ftf = search.cage_ratio * f;
         let excluded = with_shaft_lines(&mut excluded_at, excluded.len(), fr, res);
-        let mut sum_ln = 0.0;
-        let mut used = 0usize;
         let mut lines = Vec::with_capacity(comb.len());
         for l in &comb {
             let fl = line_frequency(l, f, fr, ftf);
@@ -734,15 +825,18 @@ pub(crate) fn score_comb(
             } else {
                 None
             };
-            if let Some(m) = m {
-                sum_ln += m.bits.min(cap) * std::f64::consts::LN_2;
-                used += 1;
-            }
             lines.push(LineEvidence {
                 harmonic: l.harmonic,
                 offset: l.offset,
                 line: m,
             });
+        }
+        cap_sidebands(&mut lines, spectrum);
+        let mut sum_ln = 0.0;
+        let mut used = 0usize;
+        for m in lines.iter().filter_map(|l| l.line) {
+            sum_ln += m.bits.min(cap) * std::f64::consts::LN_2;
+            used += 1;
         }
         (fisher_bits(used, sum_ln), lines)
     };
@@ -803,7 +897,9 @@ pub fn explained_shaft_orders(kind: FaultKind) -> i32 {
 /// known only within the rolling elements' `slip` (the fault frequency is
 /// f_r × order × (1 ± slip)), so an m-th sideband's interval is widened by m × slip × f_r;
 /// and the fundamental is known only within one line window, so each interval is widened
-/// by its order times that window too.
+/// by its order times that window too. Each interval is then widened to the footprint of
+/// the line found in it ([`EnvelopeSpectrum::footprint`]): a strong line's skirt is its
+/// own, not another fault's evidence.
 pub fn explained_intervals(
     spectrum: &EnvelopeSpectrum,
     search: &CombSearch,
@@ -859,9 +955,54 @@ pub fn explained_intervals(
         .map(|(f, extra)| {
             let w =
                 line_half_width(spectrum, f) + extra + f / fundamental_hz * fundamental_uncertainty;
-            (f - w, f + w)
+            spectrum.footprint((f - w, f + w))
         })
         .collect()
+}
+
+impl EnvelopeSpectrum {
+    /// The interval `(lo, hi)` (Hz) widened to the footprint of the strongest line in it:
+    /// the frequencies about its peak over which its skirt stays above the noise floor.
+    ///
+    /// A line's power falls off as 1/Δf² away from its peak, both the record window's
+    /// leakage (the envelope of sinc²) and a Lorentzian broadening by the rolling elements'
+    /// random slip, so a line of power R times the floor, half its power at a distance w
+    /// from the peak, keeps R·w²/(w² + Δf²) ≥ 1 out to Δf = w·√(R − 1). Within that skirt the
+    /// spectrum's local maxima are the line's ripples, not other lines: a one-second record
+    /// of a strong outer-race fault (1,200 bits at BPFO) holds a maximum of 30 bits
+    /// 2.5 resolutions from the peak, where another fault's comb would count it.
+    /// The half-power distance w is at least half a resolution (a line the window alone
+    /// shapes has 0.44 f_s/N).
+    pub fn footprint(&self, (lo, hi): (f64, f64)) -> (f64, f64) {
+        let v = &self.values;
+        let k0 = ((lo / self.step_hz).ceil().max(1.0)) as usize;
+        let k1 = ((hi / self.step_hz).floor() as usize).min(v.len().saturating_sub(1));
+        if k1 < k0 {
+            return (lo, hi);
+        }
+        let Some(k) = (k0..=k1).max_by(|&a, &b| v[a].total_cmp(&v[b])) else {
+            return (lo, hi);
+        };
+        let floor = self.floor[k];
+        if floor.is_nan() || floor <= 0.0 {
+            return (lo, hi);
+        }
+        let ratio = (v[k] / floor) * (v[k] / floor);
+        if ratio <= 1.0 {
+            return (lo, hi);
+        }
+        // Distance to the first bin below half the peak's power on each side.
+        let half = 0.5 * v[k] * v[k];
+        let below = |j: usize| v[j] * v[j] < half;
+        let right = (k + 1..v.len())
+            .find(|&j| below(j))
+            .map_or(v.len() - k, |j| j - k);
+        let left = (0..k).rev().find(|&j| below(j)).map_or(k, |j| k - j);
+        let w = (right.max(left) as f64 * self.step_hz).max(0.5 * self.resolution_hz);
+        let reach = w * (ratio - 1.0).sqrt();
+        let f = self.frequency_hz(k);
+        (lo.min(f - reach), hi.max(f + reach))
+    }
 }
 
 #[cfg(test)]
@@ -1054,5 +1195,109 @@ mod tests {
         let s = squared_envelope(&modulated, fs, (2_000.0, 4_000.0), 600.0).unwrap();
         let e = score_fault(&s, &search, &[]);
         assert_eq!(e.lines.len(), 9, "{:?}", e.lines);
+    }
+
+    #[test]
+    fn a_lines_footprint_covers_its_window_leakage_and_no_more_than_twice() {
+        // A tone of amplitude A in a rectangular window of N samples has the Dirichlet
+        // kernel |sin(π N δ) / (N sin(π δ))| at δ cycles per sample from it, whose sidelobes
+        // fall as 1/(π k) at k resolutions; over a floor F they stay above it out to
+        // k* = A / (π F). The footprint must cover every sidelobe above the floor and reach
+        // no further than twice k*.
+        let n = 4096.0;
+        let pad = 8.0;
+        let (a, floor) = (1.0, 1e-3);
+        let centre = 1000.3; // in resolutions: between bins
+        let bins = (2.0 * centre * pad) as usize;
+        let values: Vec<f64> = (0..bins)
+            .map(|k| {
+                let d = (k as f64 / pad - centre) / n;
+                let x = std::f64::consts::PI * n * d;
+                let y = n * (std::f64::consts::PI * d).sin();
+                if y.abs() < 1e-300 {
+                    a
+                } else {
+                    a * (x.sin() / y).abs()
+                }
+            })
+            .collect();
+        let s = EnvelopeSpectrum {
+            band_hz: (0.0, 1.0),
+            step_hz: 1.0 / pad,
+            resolution_hz: 1.0,
+            values: values.clone(),
+            floor: vec![floor; bins],
+        };
+        let (lo, hi) = s.footprint((centre - 1.0, centre + 1.0));
+        let reach = 0.5 * (hi - lo);
+        let k_star = a / (std::f64::consts::PI * floor);
+        assert!(
+            reach >= k_star && reach <= 2.0 * k_star,
+            "{reach} vs {k_star}"
+        );
+        let above = values
+            .iter()
+            .enumerate()
+            .filter(|&(_, &v)| v > floor)
+            .map(|(k, _)| k as f64 / pad)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), f| {
+                (l.min(f), h.max(f))
+            });
+        assert!(lo <= above.0 && hi >= above.1, "{lo}..{hi} vs {above:?}");
+        // A line at the floor has no skirt to speak of.
+        let flat = EnvelopeSpectrum {
+            values: vec![floor; bins],
+            ..s
+        };
+        assert_eq!(flat.footprint((10.0, 12.0)), (10.0, 12.0));
+    }
+
+    #[test]
+    fn no_sideband_scores_above_its_harmonic() {
+        let s = EnvelopeSpectrum {
+            band_hz: (0.0, 1.0),
+            step_hz: 0.25,
+            resolution_hz: 1.0,
+            values: vec![1.0; 4000],
+            floor: vec![1.0; 4000],
+        };
+        let measured = |f: f64, amplitude: f64| {
+            let widths = 2.0 * line_half_width(&s, f) / s.resolution_hz;
+            Some(LineMeasurement {
+                expected_hz: f,
+                found_hz: f,
+                amplitude,
+                floor: 1.0,
+                bits: window_max_bits(std::f64::consts::LN_2 * amplitude * amplitude, widths),
+            })
+        };
+        let line = |offset, line| LineEvidence {
+            harmonic: 1,
+            offset,
+            line,
+        };
+        // Harmonic at 500 Hz, twice the floor; sidebands of 100 × the floor at 400 and
+        // 600 Hz, and one of 2.2 × at 400 Hz.
+        let mut lines = vec![
+            line(LineOffset::Harmonic, measured(500.0, 2.0)),
+            line(LineOffset::MinusShaft, measured(400.0, 100.0)),
+            line(LineOffset::PlusShaft, measured(600.0, 100.0)),
+            line(LineOffset::MinusTwoShaft, measured(400.0, 2.2)),
+            line(LineOffset::PlusTwoShaft, measured(600.0, 0.5)),
+        ];
+        let before = lines.clone();
+        cap_sidebands(&mut lines, &s);
+        let bits = |i: usize| lines[i].line.unwrap().bits;
+        // Below the harmonic: at most (500/400)² × 2 = 3.125 × the floor.
+        assert_eq!(bits(1), measured(400.0, 3.125).unwrap().bits);
+        // Above it: at most the harmonic's amplitude.
+        assert_eq!(bits(2), measured(600.0, 2.0).unwrap().bits);
+        // Within the allowance, or weaker than the harmonic: unchanged.
+        assert_eq!(lines[3], before[3]);
+        assert_eq!(lines[4], before[4]);
+        // Without a measured harmonic nothing is capped.
+        let mut orphan = before[1..].to_vec();
+        cap_sidebands(&mut orphan, &s);
+        assert_eq!(orphan, before[1..].to_vec());
     }
 }

@@ -8,7 +8,8 @@
 //! 3. No margin reaching 1: the bearing is healthy.
 //! 4. Several faults reaching 1: each is scored again without every line the others explain
 //!    (harmonics 1–5 and their ± 1, 2 shaft sidebands, the ball's and the outer race's cage
-//!    sidebands): its *own
+//!    sidebands, each widened to the skirt of the line found there:
+//!    [`crate::methods::envelope::EnvelopeSpectrum::footprint`]): its *own
 //!    margin*, from the envelope methods only: the feature plot cannot take lines away,
 //!    and its indicator in one fault's region answers to any periodicity there (on a 6203,
 //!    2·BSF lies within 0.4 % of 4 f_r and BPFO within 2 % of 3 f_r, where an inner-race
