@@ -1,6 +1,6 @@
 //! The analysis methods of the diagnosis pipeline ([`crate::pipeline`]), each usable on its
 //! own: the fast kurtogram and spectral kurtosis ([`kurtogram`](mod@kurtogram)), the squared envelope
-//! spectrum with fault-line evidence ([`envelope`]) beside the shaft's own lines
+//! spectrum ([`envelope`]) with fault-line evidence ([`combs`]) beside the shaft's own lines
 //! ([`shaft_lines`]), the demodulation band chosen by that
 //! evidence ([`bands`]) and the shaft-speed refinement
 //! ([`speed`]); beside them, the comparator they are measured against, the textbook
@@ -8,6 +8,7 @@
 //! fourth method.
 
 pub mod bands;
+pub mod combs;
 pub mod envelope;
 pub mod kurtogram;
 pub mod shaft_lines;
