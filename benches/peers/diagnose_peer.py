@@ -1,5 +1,5 @@
 """Independent NumPy/SciPy peer of machdiag's fused bearing diagnosis (its envelope methods),
-written from the method's description in crates/featureplot/src/methods/{envelope,bands}.rs
+written from the method's description in crates/featureplot/src/methods/{envelope,combs,bands}.rs
 and pipeline/decision.rs, not from the Rust code:
 
   cepstrum prewhitening X/|X|; squared envelope spectra (SES) of the whole band and of every
