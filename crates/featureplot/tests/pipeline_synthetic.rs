@@ -194,7 +194,8 @@ fn weak_inner_race_faults_of_a_6203_keep_their_load_zone_sidebands() {
     // BPFI's (± f_r: 0.88). On a 6203 the outer race's comb with ± f_r sidebands fits those
     // lines from a fundamental 2–3 % off BPFO (BPFI − 2 f_r = 2.95 f_r, BPFO = 3.05 f_r),
     // and before the inner race's comb held them too, 5 of these 12 one-second records
-    // (weak faults, the given speed 1.3 % high) came out `outer_race`; now 1.
+    // (weak faults, the given speed 1.3 % high) came out `outer_race`; 1 with the ± 2 f_r
+    // comb alone, none with the sideband cap beside it.
     let bearing = BearingKinematics::skf_6203();
     let (fs, shaft) = (12_000.0, 29.95);
     let mut right = 0;

@@ -22,9 +22,7 @@
 
 use crate::diagnosis::FaultKind;
 
-use super::envelope::{
-    fisher_bits, window_max_bits, EnvelopeSpectrum, LineMeasurement, LINE_TOLERANCE,
-};
+use super::envelope::{fisher_bits, EnvelopeSpectrum, LineMeasurement, LINE_TOLERANCE};
 
 /// Where a line of a fault's comb sits relative to the harmonic h·f.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -318,10 +316,9 @@ fn cap_sidebands(lines: &mut [LineEvidence], spectrum: &EnvelopeSpectrum) {
         if sb.amplitude <= most || sb.floor <= 0.0 {
             continue;
         }
-        let ratio = most / sb.floor;
-        let widths = 2.0 * line_half_width(spectrum, sb.expected_hz) / spectrum.resolution_hz;
+        let half_width = line_half_width(spectrum, sb.expected_hz);
         lines[i].line = Some(LineMeasurement {
-            bits: window_max_bits(std::f64::consts::LN_2 * ratio * ratio, widths).min(sb.bits),
+            bits: spectrum.line_bits(most, sb.floor, half_width).min(sb.bits),
             ..sb
         });
     }
@@ -515,7 +512,7 @@ pub fn explained_intervals(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::methods::envelope::squared_envelope;
+    use crate::methods::envelope::{squared_envelope, window_max_bits};
     use crate::test_signals::gaussian;
 
     #[test]

@@ -141,19 +141,22 @@ impl EnvelopeSpectrum {
             return None;
         }
         let floor = self.floor[k];
-        let ratio = if floor > 0.0 {
-            self.values[k] / floor
-        } else {
-            0.0
-        };
-        let widths = 2.0 * half_width_hz / self.resolution_hz;
         Some(LineMeasurement {
             expected_hz,
             found_hz: f,
             amplitude: self.values[k],
             floor,
-            bits: window_max_bits(std::f64::consts::LN_2 * ratio * ratio, widths),
+            bits: self.line_bits(self.values[k], floor, half_width_hz),
         })
+    }
+
+    /// The bits of a line of `amplitude` over `floor` (the spectrum's units) found in a
+    /// window of ± `half_width_hz`: [`window_max_bits`] of its power over the floor, in
+    /// units of the floor's mean power; 0 for a floor that is not positive.
+    pub(crate) fn line_bits(&self, amplitude: f64, floor: f64, half_width_hz: f64) -> f64 {
+        let ratio = if floor > 0.0 { amplitude / floor } else { 0.0 };
+        let widths = 2.0 * half_width_hz / self.resolution_hz;
+        window_max_bits(std::f64::consts::LN_2 * ratio * ratio, widths)
     }
 }
 
