@@ -336,10 +336,11 @@ pub(crate) fn band_gain(f: f64, lo: f64, hi: f64, edge: f64) -> f64 {
 /// X(f) → `scale`·X(f)/|X(f)|, the bins below 1e-12 of the largest magnitude set to zero
 /// (the cepstral pre-whitening of a spectrum).
 pub(crate) fn unit_magnitude(spec: &mut [Complex64], scale: f64) {
-    let peak = spec.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    // Each magnitude once (`hypot`, a tenth of a whitening's time at 48 kHz).
+    let norms: Vec<f64> = spec.iter().map(|c| c.norm()).collect();
+    let peak = norms.iter().copied().fold(0.0, f64::max);
     let floor = 1e-12 * peak;
-    for c in spec.iter_mut() {
-        let m = c.norm();
+    for (c, &m) in spec.iter_mut().zip(&norms) {
         *c = if m > floor {
             *c * (scale / m)
         } else {

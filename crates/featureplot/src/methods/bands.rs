@@ -183,6 +183,7 @@ fn search_bands_planned(
     // samples in complex numbers, so beyond `KEEP_PLANS_UP_TO` samples each level's plans
     // are dropped when the level is done (planning again costs about one transform).
     let mut spectra = Vec::with_capacity(bands.len());
+    let mut buf = crate::methods::envelope::EnvelopeBuffers::default();
     let mut local = rustfft::FftPlanner::new();
     let mut level = f64::NAN;
     for b in bands {
@@ -191,7 +192,7 @@ fn search_bands_planned(
             level = b.level;
         }
         let p = if keep { &mut *planner } else { &mut local };
-        spectra.push(spectrum.squared_envelope_with(p, (b.low_hz, b.high_hz), max_hz)?);
+        spectra.push(spectrum.squared_envelope_in(p, &mut buf, (b.low_hz, b.high_hz), max_hz)?);
     }
     drop(local);
     let cost = (bands.len() as f64).log2();

@@ -107,9 +107,28 @@ impl EnvelopeSpectrum {
         let peak = |k: usize| v[k] >= v[k - 1] && (k + 1 >= v.len() || v[k] >= v[k + 1]);
         let mut best: Option<usize> = None;
         let mut edge: Option<usize> = None;
+        // The window's bins an excluded interval covers, as bin ranges (the same test as
+        // `f >= a && f <= b` on each bin's frequency, found once per interval).
+        let mut skip = [(0usize, 0usize); 8];
+        let mut skips = 0usize;
+        let mut slow = false;
+        for &(a, b) in excluded {
+            if let Some(r) = self.bins_within(a, b, lo, hi) {
+                if skips < skip.len() {
+                    skip[skips] = r;
+                    skips += 1;
+                } else {
+                    slow = true;
+                }
+            }
+        }
         for k in lo..=hi {
-            let f = self.frequency_hz(k);
-            if excluded.iter().any(|&(a, b)| f >= a && f <= b) {
+            if slow {
+                let f = self.frequency_hz(k);
+                if excluded.iter().any(|&(a, b)| f >= a && f <= b) {
+                    continue;
+                }
+            } else if skip[..skips].iter().any(|&(a, b)| k >= a && k <= b) {
                 continue;
             }
             if edge.is_none_or(|b| v[k] > v[b]) {
@@ -127,6 +146,38 @@ impl EnvelopeSpectrum {
                 .map(|m| LineMeasurement { bits: 0.0, ..m }),
             (None, None) => None,
         }
+    }
+
+    /// The bins k in `lo..=hi` whose frequency k·step lies in [a, b], as a range (`None`
+    /// when there are none): the bins `f >= a && f <= b` admits, found from a/step and
+    /// b/step and corrected to that exact test.
+    fn bins_within(&self, a: f64, b: f64, lo: usize, hi: usize) -> Option<(usize, usize)> {
+        // NaN bounds admit no bin (every comparison with them is false).
+        if a.is_nan()
+            || b.is_nan()
+            || a > b
+            || self.frequency_hz(hi) < a
+            || self.frequency_hz(lo) > b
+        {
+            return None;
+        }
+        let inside_lo = |k: usize| self.frequency_hz(k) >= a;
+        let inside_hi = |k: usize| self.frequency_hz(k) <= b;
+        let mut first = ((a / self.step_hz).ceil().max(lo as f64) as usize).min(hi);
+        while first > lo && inside_lo(first - 1) {
+            first -= 1;
+        }
+        while first < hi && !inside_lo(first) {
+            first += 1;
+        }
+        let mut last = ((b / self.step_hz).floor().max(lo as f64) as usize).min(hi);
+        while last < hi && inside_hi(last + 1) {
+            last += 1;
+        }
+        while last > lo && !inside_hi(last) {
+            last -= 1;
+        }
+        (inside_lo(first) && inside_hi(last) && first <= last).then_some((first, last))
     }
 
     fn line_at(
@@ -335,6 +386,20 @@ impl SignalSpectrum {
         band_hz: (f64, f64),
         max_hz: f64,
     ) -> Result<EnvelopeSpectrum, FeatureError> {
+        self.squared_envelope_in(planner, &mut EnvelopeBuffers::default(), band_hz, max_hz)
+    }
+
+    /// [`SignalSpectrum::squared_envelope_with`] in a caller's buffers, which keep their
+    /// memory for the next band. A search over many bands reuses them instead of touching
+    /// fresh memory for each band's transforms (and their scratch space).
+    pub(crate) fn squared_envelope_in(
+        &self,
+        planner: &mut rustfft::FftPlanner<f64>,
+        buffers: &mut EnvelopeBuffers,
+        band_hz: (f64, f64),
+        max_hz: f64,
+    ) -> Result<EnvelopeSpectrum, FeatureError> {
+        let EnvelopeBuffers { data: buf, scratch } = buffers;
         let (n, fs) = (self.n, self.fs);
         let nyquist = fs / 2.0;
         let (lo, hi) = band_hz;
@@ -355,16 +420,17 @@ impl SignalSpectrum {
         // The complex envelope at a rate of m/N · f_s, m ≥ 2 × the band's bins: |a|² is then
         // free of aliasing.
         let m = fast_length((2 * count).max(16));
-        let mut base = vec![Complex64::new(0.0, 0.0); m];
-        for (j, k) in (first..=last).enumerate() {
+        buf.clear();
+        buf.extend((first..=last).map(|k| {
             let f = k as f64 * resolution;
             let mut g = 2.0 * crate::preprocess::band_gain(f, lo, hi, edge);
             if n % 2 == 0 && k == n / 2 {
                 g *= 0.5;
             }
-            base[j] = self.bins[k] * (g / n as f64);
-        }
-        planner.plan_fft_inverse(m).process(&mut base);
+            self.bins[k] * (g / n as f64)
+        }));
+        buf.resize(m, Complex64::new(0.0, 0.0));
+        process_in(&*planner.plan_fft_inverse(m), buf, scratch);
         let rate = m as f64 * fs / n as f64;
         let mut pad = 1usize;
         while pad < 8 && resolution / pad as f64 > 0.25 {
@@ -373,36 +439,65 @@ impl SignalSpectrum {
         let len = m * pad;
         // |a|² less its expected value: the mean, or for a record tapered at its ends the
         // mean level times the taper's square (so that the taper leaves no notch in the
-        // squared envelope, whose spectrum would fill the low frequencies).
+        // squared envelope, whose spectrum would fill the low frequencies). The taper is 1
+        // between `ramp` samples at either end (found from the ends: it rises monotonically
+        // towards the middle), so only the ramps evaluate it.
+        let ramp = if self.tapered {
+            let w = |j: usize| crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
+            let head = (0..m).position(|j| w(j) == 1.0).unwrap_or(m);
+            let tail = (0..m).rev().position(|j| w(j) == 1.0).unwrap_or(m);
+            (head, m - tail)
+        } else {
+            (0, m)
+        };
         let shape = |j: usize| {
-            if self.tapered {
+            if j >= ramp.0 && j < ramp.1 {
+                1.0
+            } else {
                 let w = crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
                 w * w
-            } else {
-                1.0
             }
         };
-        let mean = base.iter().map(|c| c.norm_sqr()).sum::<f64>() / (0..m).map(shape).sum::<f64>();
-        let mut env = vec![Complex64::new(0.0, 0.0); len];
-        for (j, (e, c)) in env.iter_mut().zip(&base).enumerate() {
-            *e = Complex64::new(c.norm_sqr() - shape(j) * mean, 0.0);
+        let mean = buf.iter().map(|c| c.norm_sqr()).sum::<f64>() / (0..m).map(shape).sum::<f64>();
+        for (j, c) in buf.iter_mut().enumerate() {
+            *c = Complex64::new(c.norm_sqr() - shape(j) * mean, 0.0);
         }
-        planner.plan_fft_forward(len).process(&mut env);
+        buf.resize(len, Complex64::new(0.0, 0.0));
+        process_in(&*planner.plan_fft_forward(len), buf, scratch);
         let step = rate / len as f64;
         let floor_bins = (FLOOR_HALF_WIDTH * resolution / step).ceil() as usize;
         let keep = ((max_hz.min(nyquist) / step).ceil() as usize + 1).min(len / 2 + 1);
         let reach = (keep + floor_bins).min(len / 2 + 1);
-        let all: Vec<f64> = env[..reach].iter().map(|c| c.norm() / m as f64).collect();
+        let all: Vec<f64> = buf[..reach].iter().map(|c| c.norm() / m as f64).collect();
         // The bins within one resolution of DC hold the removed mean's leakage, not noise.
         let floor = running_median(&all, floor_bins, keep, pad);
+        let mut values = all;
+        values.truncate(keep);
         Ok(EnvelopeSpectrum {
             band_hz: (lo, hi),
             step_hz: step,
             resolution_hz: resolution,
-            values: all[..keep].to_vec(),
+            values,
             floor,
         })
     }
+}
+
+/// The buffers of [`SignalSpectrum::squared_envelope_in`]: a band's transform and the FFT's
+/// scratch space (what `rustfft`'s `process` would allocate and zero on every call).
+#[derive(Debug, Default)]
+pub(crate) struct EnvelopeBuffers {
+    data: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+}
+
+/// `fft` applied to `buf` in place, with `scratch` grown to the transform's need and kept.
+fn process_in(fft: &dyn rustfft::Fft<f64>, buf: &mut [Complex64], scratch: &mut Vec<Complex64>) {
+    let need = fft.get_inplace_scratch_len();
+    if scratch.len() < need {
+        scratch.resize(need, Complex64::new(0.0, 0.0));
+    }
+    fft.process_with_scratch(buf, &mut scratch[..need]);
 }
 
 /// The smallest length ≥ `n` of the form 2^a·3^b·5^c (fast FFT sizes; at most 25 % above
@@ -517,6 +612,54 @@ impl EnvelopeSpectrum {
 mod tests {
     use super::*;
     use crate::diagnosis::FaultKind;
+
+    #[test]
+    fn excluded_bins_are_the_bins_whose_frequency_lies_in_the_interval() {
+        // `bins_within` must admit exactly the bins of the per-bin test it replaces, at
+        // interval ends on, just beside and between bin frequencies, and for steps that are
+        // not exact binary fractions.
+        for step in [0.1, 0.025, 1.0 / 3.0, 2.5] {
+            let e = EnvelopeSpectrum {
+                band_hz: (0.0, 1.0),
+                step_hz: step,
+                resolution_hz: step,
+                values: vec![0.0; 400],
+                floor: vec![1.0; 400],
+            };
+            let mut state = 0x9e37_79b9_7f4a_7c15u64;
+            let mut next = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 * 2f64.powi(-53)
+            };
+            for _ in 0..2_000 {
+                let k = (next() * 420.0) as usize;
+                let a = match (next() * 3.0) as u32 {
+                    0 => e.frequency_hz(k),
+                    1 => f64::from_bits(e.frequency_hz(k).to_bits() + 1),
+                    _ => (k as f64 + next()) * step,
+                };
+                let b = if next() < 0.3 {
+                    e.frequency_hz(k + (next() * 30.0) as usize)
+                } else {
+                    a + next() * 30.0 * step
+                };
+                let (lo, hi) = (
+                    (next() * 200.0) as usize + 1,
+                    (next() * 200.0) as usize + 200,
+                );
+                let brute: Vec<usize> = (lo..=hi)
+                    .filter(|&j| e.frequency_hz(j) >= a && e.frequency_hz(j) <= b)
+                    .collect();
+                let fast: Vec<usize> = e
+                    .bins_within(a, b, lo, hi)
+                    .map(|(f, l)| (f..=l).collect())
+                    .unwrap_or_default();
+                assert_eq!(brute, fast, "step {step}, [{a}, {b}], bins {lo}..={hi}");
+            }
+        }
+    }
 
     #[test]
     fn fast_lengths() {
