@@ -232,6 +232,7 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
             ok = (fl > 0) & (fl < (len(z) - 1) * step)
             zz = np.full(len(cand), -np.inf)
             kb = np.zeros(len(cand), int)  # the bin measured
+            kfree = np.full(len(cand), -1)  # a harmonic's bin measured without exclusions
             for i in np.nonzero(ok)[0]:
                 # 1x and 2x of this candidate's shaft frequency (+- one resolution) are
                 # the machine's lines, not the fault's.
@@ -250,6 +251,12 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
                 # the largest local maximum of the spectrum (its amplitude, not its ratio to
                 # the floor) among the usable bins, scored against the floor there
                 amp = E[first: first + len(seg)]
+                if o == "h":
+                    # where the harmonic would be, whatever is excluded there: the largest
+                    # local maximum of the window (else its highest bin), which bounds a
+                    # harmonic hidden under an excluded line
+                    j = int(np.argmax(np.where(mx, amp, -np.inf))) if mx.any() else int(np.argmax(amp))
+                    kfree[i] = first + j
                 usable = np.isfinite(seg)
                 peaks = np.where(mx & usable, amp, -np.inf)
                 if np.isfinite(peaks.max()):
@@ -262,19 +269,21 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
                     zz[i], kb[i] = 0.0, first + j
             valid = ok & np.isfinite(zz)
             zpos = np.where(valid, np.maximum(zz, 0), 0.0)
-            per_line.append([h, o, zpos, fl, valid, kb, L])
+            per_line.append([h, o, zpos, fl, valid, kb, L, kfree])
         # A sideband's amplitude is at most (h f / f_sb)^2 times its harmonic's (a
         # non-negative modulation's sidebands are below its carrier; the envelope pulse's
         # spectrum and a slip-broadened line's peak fall at most as 1/f each).
+        # A harmonic excluded from its window (the shaft's 1x/2x lines, another fault's
+        # lines) is bounded by the line measured there without the exclusions.
         carriers = {h: e for e in per_line for (h, o) in [e[:2]] if o == "h"}
         for e in per_line:
-            h, o, zpos, fl, valid, kb, L = e
+            h, o, zpos, fl, valid, kb, L, _ = e
             if o not in ("-fr", "+fr", "-2fr", "+2fr", "-c", "+c") or h not in carriers:
                 continue
-            _, _, _, fc, vc, kc, _ = carriers[h]
-            both = valid & vc
+            _, _, _, fc, vc, kc, _, kcf = carriers[h]
+            both = valid & (vc | (kcf >= 0))
             allowance = np.maximum(fc / fl, 1.0) ** 2
-            most = allowance * E[kc]
+            most = allowance * E[np.where(vc, kc, np.maximum(kcf, 0))]
             over = both & (E[kb] > most) & (zpos > 0)
             floor_sb = E[kb] / np.sqrt(np.maximum(zpos, 1e-300) / LN2)
             capped = LN2 * (most / floor_sb) ** 2
@@ -282,7 +291,7 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
         total = np.zeros_like(cand)
         used = np.zeros_like(cand)
         out_lines = []
-        for h, o, zpos, fl, valid, kb, L in per_line:
+        for h, o, zpos, fl, valid, kb, L, _ in per_line:
             bits = np.where(zpos > 0, (zpos - np.log1p(L * np.sqrt(np.pi * zpos / 3))) / LN2, 0.0)
             total += np.where(valid, np.minimum(np.maximum(bits, 0), cap) * LN2, 0.0)
             used += valid

@@ -296,19 +296,31 @@ fn is_sideband(offset: LineOffset) -> bool {
 
 /// Limits each sideband's amplitude by its harmonic's (see the module documentation,
 /// "Sidebands and their harmonic"): at most (h·f / f_sb)² times the harmonic's measured
-/// amplitude, its bits recomputed against its own floor and window. A sideband whose
-/// harmonic was not measured (beyond the spectrum, or excluded) keeps its bits.
-fn cap_sidebands(lines: &mut [LineEvidence], spectrum: &EnvelopeSpectrum) {
+/// amplitude, its bits recomputed against its own floor and window. A harmonic that was
+/// not measured because its window is excluded (the shaft's 1× and 2× lines, or another
+/// fault's lines in the own-support test) may be hidden under the line there, so that
+/// line, measured without the exclusions at `harmonic_hz(h)`, bounds it. A sideband whose
+/// harmonic lies beyond the spectrum keeps its bits.
+fn cap_sidebands(
+    lines: &mut [LineEvidence],
+    spectrum: &EnvelopeSpectrum,
+    harmonic_hz: impl Fn(u32) -> f64,
+) {
     for i in 0..lines.len() {
         let (h, offset) = (lines[i].harmonic, lines[i].offset);
         let Some(sb) = lines[i].line.filter(|_| is_sideband(offset)) else {
             continue;
         };
-        let Some(carrier) = lines
+        let measured = lines
             .iter()
             .find(|c| c.harmonic == h && c.offset == LineOffset::Harmonic)
-            .and_then(|c| c.line)
-        else {
+            .and_then(|c| c.line);
+        let Some(carrier) = measured.or_else(|| {
+            let fc = harmonic_hz(h);
+            (fc > 0.0 && fc < spectrum.max_hz())
+                .then(|| spectrum.measure(fc, line_half_width(spectrum, fc), &[]))
+                .flatten()
+        }) else {
             continue;
         };
         let allowance = (carrier.expected_hz / sb.expected_hz).max(1.0).powi(2);
@@ -380,7 +392,9 @@ pub(crate) fn score_comb(
                 line: m,
             });
         }
-        cap_sidebands(&mut lines, spectrum);
+        cap_sidebands(&mut lines, spectrum, |h| {
+            line_frequency(&line(h, LineOffset::Harmonic), f, fr, ftf)
+        });
         let mut sum_ln = 0.0;
         let mut used = 0usize;
         for m in lines.iter().filter_map(|l| l.line) {
@@ -636,7 +650,8 @@ mod tests {
             line(LineOffset::PlusTwoShaft, measured(600.0, 0.5)),
         ];
         let before = lines.clone();
-        cap_sidebands(&mut lines, &s);
+        let at_500 = |h: u32| 500.0 * h as f64;
+        cap_sidebands(&mut lines, &s, at_500);
         let bits = |i: usize| lines[i].line.unwrap().bits;
         // Below the harmonic: at most (500/400)² × 2 = 3.125 × the floor.
         assert_eq!(bits(1), measured(400.0, 3.125).unwrap().bits);
@@ -645,9 +660,23 @@ mod tests {
         // Within the allowance, or weaker than the harmonic: unchanged.
         assert_eq!(lines[3], before[3]);
         assert_eq!(lines[4], before[4]);
-        // Without a measured harmonic nothing is capped.
+        // A harmonic beyond the spectrum bounds nothing.
         let mut orphan = before[1..].to_vec();
-        cap_sidebands(&mut orphan, &s);
+        cap_sidebands(&mut orphan, &s, |_| 1e6);
         assert_eq!(orphan, before[1..].to_vec());
+        // An excluded harmonic (not measured) is bounded by what the spectrum holds where
+        // it would be: here the floor, 1 × (a local maximum of the flat spectrum), so the
+        // sideband at 400 Hz is held to (500/400)² × 1 and the one at 600 Hz to 1 ×.
+        let mut hidden = before.clone();
+        hidden[0].line = None;
+        cap_sidebands(&mut hidden, &s, at_500);
+        assert_eq!(
+            hidden[1].line.unwrap().bits,
+            measured(400.0, 1.5625).unwrap().bits
+        );
+        assert_eq!(
+            hidden[2].line.unwrap().bits,
+            measured(600.0, 1.0).unwrap().bits
+        );
     }
 }
