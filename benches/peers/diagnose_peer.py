@@ -281,7 +281,7 @@ def score(step, z, res, E, search, excluded=(), cap=np.inf):
             if o not in ("-fr", "+fr", "-2fr", "+2fr", "-c", "+c") or h not in carriers:
                 continue
             _, _, _, fc, vc, kc, _, kcf = carriers[h]
-            both = valid & (vc | (kcf >= 0))
+            both = valid & (kcf >= 0)  # the carrier in range (vc implies it)
             allowance = np.maximum(fc / fl, 1.0) ** 2
             most = allowance * E[np.where(vc, kc, np.maximum(kcf, 0))]
             over = both & (E[kb] > most) & (zpos > 0)

@@ -442,10 +442,10 @@ impl SignalSpectrum {
         // squared envelope, whose spectrum would fill the low frequencies). The taper is 1
         // between `ramp` samples at either end (found from the ends: it rises monotonically
         // towards the middle), so only the ramps evaluate it.
+        let taper = |j: usize| crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
         let ramp = if self.tapered {
-            let w = |j: usize| crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
-            let head = (0..m).position(|j| w(j) == 1.0).unwrap_or(m);
-            let tail = (0..m).rev().position(|j| w(j) == 1.0).unwrap_or(m);
+            let head = (0..m).position(|j| taper(j) == 1.0).unwrap_or(m);
+            let tail = (0..m).rev().position(|j| taper(j) == 1.0).unwrap_or(m);
             (head, m - tail)
         } else {
             (0, m)
@@ -454,7 +454,7 @@ impl SignalSpectrum {
             if j >= ramp.0 && j < ramp.1 {
                 1.0
             } else {
-                let w = crate::preprocess::end_taper(j as f64 * n as f64 / m as f64, n);
+                let w = taper(j);
                 w * w
             }
         };
