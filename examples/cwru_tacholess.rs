@@ -167,7 +167,7 @@ fn main() {
         &summary,
     );
     println!(
-        "\nthe wrong-speed warning (shaft harmonics within ± 20 % of the given rpm, outside its \
+        "\nthe wrong-speed warning (shaft harmonics within ± 5 %, else ± 20 %, of the given rpm, outside its \
          ± 2 %): {false_warnings} of {} records warned with the stored rpm; with the rpm 10 % \
          low / high, {} / {} warned with the speed within 1 % of the stored rpm",
         rows.len(),

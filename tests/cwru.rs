@@ -154,6 +154,41 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
     }
 }
 
+#[test]
+fn a_speed_three_percent_low_finds_the_shaft_where_it_turns() {
+    // File 118 given 0.97 × its stored 1796 rpm: within ± 20 % the raw spectrum holds a
+    // comb at 23.9 Hz (0.8 × the shaft's 29.9 Hz) as strong as the shaft's own, and before
+    // 2026-12-22 the shaft's lines were looked for there and the speed warning said
+    // 1436 rpm. The stored rpm (the data set's, 0.2–0.3 % above the speed its fault lines
+    // show) is the reference; achieved: the shaft's comb 0.14 % and the warning's speed
+    // 0.04 % below it.
+    let all = records();
+    if all.is_empty() {
+        return;
+    }
+    let r = by_name(&all, "cwru_de12k_b007_0hp_118");
+    let (x, fs) = samples(r);
+    let shaft_hz = r.rpm / 60.0;
+    let got = BearingDiagnosis::new(
+        BearingKinematics::skf_6205(),
+        ShaftSpeed::nominal(0.97 * shaft_hz),
+    )
+    .run(&x, fs)
+    .unwrap();
+    let comb = got.shaft_lines.as_ref().expect("the shaft's comb");
+    assert!(
+        (comb.shaft_hz / shaft_hz - 1.0).abs() < 0.005,
+        "shaft's comb at {} Hz",
+        comb.shaft_hz
+    );
+    let check = got.speed_check.expect("the given speed is contradicted");
+    assert!(
+        (check.estimated_hz / shaft_hz - 1.0).abs() < 0.005,
+        "speed warning at {} Hz",
+        check.estimated_hz
+    );
+}
+
 /// The textbook squared-envelope comparator's verdicts by its NumPy peer
 /// (`python3 benches/peers/diagnose_peer.py --textbook DIR`, NumPy 2.4.6 / SciPy 1.17.1,
 /// written from `featureplot::methods::textbook`'s documentation), thresholds from the

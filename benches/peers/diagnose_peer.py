@@ -380,14 +380,43 @@ def beside_shaft(sp, search, shaft_search, excluded=()):
     whole = score(*sp, shaft, excluded, cap)
     if whole is None or whole[0] < THRESHOLD:
         return plain
-    # without every line the fault explains (its harmonics 1-5 with their sidebands)
-    own = score(*sp, shaft, list(excluded) + explained(search, plain[1], sp), cap)
-    if own is None or own[0] < THRESHOLD:
-        return plain
-    f0 = own[1]
+    locked = np.isinf(cap)  # the raw spectrum's harmonics fix the speed
+    if locked and apart_from_shaft(search, whole[1], sp):
+        # the fault's slip-free frequency resolved from every shaft harmonic: a line on a
+        # shaft harmonic is the shaft's
+        f0 = whole[1]
+    else:
+        # without every line the fault explains (its harmonics 1-5 with their sidebands);
+        # with the speed fixed, an outer race's or a ball's harmonics only (the shaft
+        # reaches them through unbalance alone)
+        ex = (harmonic_windows(plain[1], sp) if locked and search[0] != "inner"
+              else explained(search, plain[1], sp))
+        own = score(*sp, shaft, list(excluded) + ex, cap)
+        if own is None or own[0] < THRESHOLD:
+            return plain
+        f0 = own[1]
     lines = [n * f0 for n in range(1, int(np.ceil(top / f0)) + 1) if n * f0 < top]
     return score(*sp, search, list(excluded) + [(f - max(LINE_TOL * f, res), f + max(LINE_TOL * f, res))
                                                 for f in lines])
+
+
+def apart_from_shaft(search, f_shaft, sp):
+    """Whether the fault's frequency at the shaft speed f_shaft (f_shaft / (f_r/f)) and
+    the nearest shaft harmonic lie apart by more than their two line windows and two
+    resolutions (shaft_lines.rs, SHAFT_APART_RESOLUTIONS, as documented)."""
+    res = sp[2]
+    f = f_shaft / search[2]
+    h = max(round(f / f_shaft), 1) * f_shaft
+    return abs(f - h) > max(LINE_TOL * f, res) + max(LINE_TOL * h, res) + 2 * res
+
+
+def harmonic_windows(f, sp):
+    """The windows of the harmonics 1-5 of f, each widened by its order times the
+    fundamental's window and to the footprint of the line found in it."""
+    res = sp[2]
+    u = max(LINE_TOL * f, res)
+    return [footprint(sp, c - max(LINE_TOL * c, res) - c / f * u, c + max(LINE_TOL * c, res) + c / f * u)
+            for c in (h * f for h in range(1, 6))]
 
 
 def weakest_harmonic(lines):

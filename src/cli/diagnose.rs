@@ -549,8 +549,11 @@ fn print_fused(
                 x.margin,
                 x.fundamental_hz,
                 x.band_hz
-                    .map_or_else(|| "-".to_string(), |b| format!("{:.0}-{:.0}", b.0, b.1))
+                    .map_or_else(|| "-".to_string(), |b| format!("{:.0}-{:.0}", b.0, b.1)),
             );
+            if let Some(n) = x.shaft_order {
+                say!("{:<20} {:<11} not counted: its region holds {n} × the shaft speed, whose comb the envelope shows", "", "");
+            }
         }
     }
     if let Some(why) = &r.feature_plot_skipped {

@@ -403,10 +403,16 @@ fn a_machine_that_knocks_once_a_turn_has_a_healthy_bearing() {
     // 5.5 f_r on 10, 11 and 12 f_r; its outer race at 3.5 f_r on 6, 7 and 8 f_r). The truth
     // is the healthy bearing. (Before the shaft's lines were set apart, 2026-12-21, these
     // read `multiple` or a fault, margins up to 20.) The MB ER-16K's orders (BPFI 5.43, BPFO 3.57,
-    // 2·BSF 4.62 f_r) lie as far from the shaft's harmonics.
+    // 2·BSF 4.62 f_r) lie as far from the shaft's harmonics. The SKF 6203's lie on them
+    // (BPFI 4.95, BPFO 3.05, 2·BSF 3.99 f_r): every line of the knocks is one of each
+    // fault's combs with its sidebands, read from a fundamental 1 % off (BPFI as 5 f_r), and
+    // each feature-plot region holds a shaft harmonic; the speed the raw spectrum's
+    // harmonics fix gives the shaft its lines (before 2026-12-22 every such record read
+    // `inner_race`, then with the envelope's lines set apart `ball` by the feature plot).
     for (bearing, name) in [
         (BearingKinematics::skf_6205(), "SKF 6205"),
         (BearingKinematics::mb_er16k(), "MB ER-16K"),
+        (BearingKinematics::skf_6203(), "SKF 6203"),
     ] {
         // Knocks 0.2 % of a turn early or late: strictly periodic ones the pre-whitening
         // removes with the other discrete lines. (Weaker knocks, 0.3, read healthy in 5 of
@@ -430,11 +436,31 @@ fn a_machine_that_knocks_once_a_turn_has_a_healthy_bearing() {
 #[test]
 fn a_fault_on_a_machine_that_knocks_once_a_turn_is_still_found() {
     // The shaft's lines are set apart only where the fault's own lines are not theirs: an
-    // inner-race or outer-race fault of a 6205 beside the same knocks keeps its verdict.
-    let bearing = BearingKinematics::skf_6205();
-    for (kind, want) in [
-        (FaultKind::InnerRace, Verdict::InnerRace),
-        (FaultKind::OuterRace, Verdict::OuterRace),
+    // inner-race or outer-race fault of a 6205 beside the same knocks keeps its verdict, and
+    // so does one of a 6203, whose fault frequencies lie 1–2 % from shaft harmonics (its
+    // outer race was `ball`, `inner_race` or `multiple` in 4 of 6 seeds before 2026-12-22:
+    // `cargo run --release --example shaft_knocks`).
+    for (bearing, kind, want) in [
+        (
+            BearingKinematics::skf_6205(),
+            FaultKind::InnerRace,
+            Verdict::InnerRace,
+        ),
+        (
+            BearingKinematics::skf_6205(),
+            FaultKind::OuterRace,
+            Verdict::OuterRace,
+        ),
+        (
+            BearingKinematics::skf_6203(),
+            FaultKind::InnerRace,
+            Verdict::InnerRace,
+        ),
+        (
+            BearingKinematics::skf_6203(),
+            FaultKind::OuterRace,
+            Verdict::OuterRace,
+        ),
     ] {
         for seed in 0..3u64 {
             let mut s = SyntheticBearing::new(bearing, SHAFT, FS, 4.0)
@@ -448,13 +474,16 @@ fn a_fault_on_a_machine_that_knocks_once_a_turn_is_still_found() {
 }
 
 #[test]
-fn a_knocking_machine_given_a_speed_three_percent_off_shows_no_envelope_fault() {
+fn a_knocking_machine_given_a_speed_three_percent_off_is_healthy() {
     // A nameplate speed 3 % off the true one: the fault combs' slip allowance still reaches
     // lines 3 % away, so the shaft's own lines must be looked for where the raw spectrum's
     // harmonics show the shaft turning, beyond the given speed's range (before 2026-12-21,
     // session 23, they were looked for within it, and the knocks' harmonics read as a
-    // fault's lines). The envelope methods are asserted; the feature plot, centred on the
-    // given speed, is not (its ball region meets the knocks in some seeds: docs/CLI.md).
+    // fault's lines). The feature plot stays centred on the given speed, and its regions
+    // then hold half-orders of the true one (the ball's 4.714 × 0.97 f_r region 4.5 f_r,
+    // the inner race's 5.415 × 1.03 f_r region 5.5 f_r), where its segment averaging folds
+    // a knock once a turn into two pulses: with the envelope showing the shaft's comb it is
+    // not counted there (before 2026-12-22 these read `ball`, margins about 1.7).
     let bearing = BearingKinematics::skf_6205();
     for factor in [0.97, 1.03] {
         for seed in 0..3u64 {
@@ -472,6 +501,12 @@ fn a_knocking_machine_given_a_speed_three_percent_off_shows_no_envelope_fault() 
                     );
                 }
             }
+            assert_eq!(
+                r.verdict(),
+                Verdict::Healthy,
+                "given {factor} x the speed, seed {seed}: {:?}",
+                r.decision
+            );
         }
     }
 }

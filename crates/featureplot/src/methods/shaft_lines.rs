@@ -21,6 +21,16 @@
 //! sidebands, and the shaft's comb without them is noise): the fault is then scored without
 //! the bins of the shaft's harmonics. An inner-race fault modulated by the shaft puts shaft harmonics into
 //! the envelope too, but its own lines lie between them and keep their score.
+//!
+//! Where the raw spectrum fixes the speed ([`ShaftSearch::locked`]), the shaft's harmonics
+//! are known to the lines' tolerance and a fault's lines only to its slip. So where the
+//! fault's slip-free frequency and the nearest shaft harmonic are resolved
+//! ([`SHAFT_APART_RESOLUTIONS`]), a line on a shaft harmonic is the shaft's without the
+//! test above: on a 6203 (BPFI 4.947 f_r) a race's comb with its ± 2 f_r sidebands, read
+//! from a fundamental 1 % off (BPFI as 5 f_r), is every harmonic in the spectrum, and the
+//! test never let the shaft have them. And an outer race or a ball, which the shaft
+//! modulates only through unbalance, lets the shaft's comb be tested without its
+//! harmonics alone: knocks fill the harmonics between, a fault does not.
 
 use crate::diagnosis::FaultKind;
 use crate::methods::speed::{SpeedEstimate, SPEED_CONFIDENCE_BITS, SPEED_LINE_CAP_BITS};
@@ -112,6 +122,10 @@ pub struct ShaftSearch {
     /// The rolling elements' slip (a fraction) by which a fault's lines are uncertain
     /// ([`crate::methods::envelope::explained_intervals`]).
     pub slip: f64,
+    /// Whether the raw spectrum's shaft harmonics fix the speed (evidence ≥
+    /// [`SPEED_CONFIDENCE_BITS`]): the shaft's harmonics are then known to the lines'
+    /// tolerance, a fault's lines only to its slip.
+    pub locked: bool,
 }
 
 impl ShaftSearch {
@@ -134,12 +148,14 @@ impl ShaftSearch {
                 range_hz: (f * (1.0 - tolerance), f * (1.0 + tolerance)),
                 cap_bits: f64::INFINITY,
                 slip,
+                locked: true,
             }
         } else {
             Self {
                 range_hz: estimate.range_hz,
                 cap_bits: SPEED_LINE_CAP_BITS,
                 slip,
+                locked: false,
             }
         }
     }
@@ -167,6 +183,18 @@ pub fn score_fault_beside_shaft(
     if shaft.score < shaft_bits {
         return plain;
     }
+    // Where the speed is locked and the fault's own frequency (slip-free, at that speed)
+    // lies apart from every shaft harmonic, a line on a shaft harmonic is the shaft's: the
+    // shaft puts it there to the lines' tolerance, the fault only by a slip just so (a
+    // healthy 6203 beside knocks: BPFI 4.947 f_r, read 1.1 % fast as 5 f_r with its
+    // sidebands on the other harmonics, every line of it the shaft's).
+    if shaft_search.locked
+        && fault_apart_from_shaft(spectrum.resolution_hz, search.shaft_ratio, shaft.shaft_hz)
+    {
+        let mut without_shaft = excluded.to_vec();
+        without_shaft.extend(shaft.intervals(spectrum));
+        return score_fault(spectrum, search, &without_shaft);
+    }
     // The shaft's comb found without every line the fault explains (its harmonics 1–5 with
     // their sidebands: `explained_intervals`): where the shaft's own harmonics are. With
     // them, a comb a little off the shaft speed can be made of the fault's own lines: on
@@ -174,12 +202,16 @@ pub fn score_fault_beside_shaft(
     // (9 ± m) × BPFI/9, a speed 1 % low, and on a 6205 an inner race's 3·BPFI ± f_r of
     // 15–17 × a speed 1.3 % high.
     let mut without_fault = excluded.to_vec();
-    without_fault.extend(explained_intervals(
-        spectrum,
-        search,
-        plain.fundamental_hz,
-        shaft_search.slip,
-    ));
+    if shaft_search.locked && search.kind != FaultKind::InnerRace {
+        without_fault.extend(harmonic_intervals(spectrum, plain.fundamental_hz));
+    } else {
+        without_fault.extend(explained_intervals(
+            spectrum,
+            search,
+            plain.fundamental_hz,
+            shaft_search.slip,
+        ));
+    }
     let Some(own) = score_shaft_comb(spectrum, &shaft_search, &without_fault) else {
         return plain;
     };
@@ -189,4 +221,70 @@ pub fn score_fault_beside_shaft(
     let mut without_shaft = excluded.to_vec();
     without_shaft.extend(own.intervals(spectrum));
     score_fault(spectrum, search, &without_shaft)
+}
+
+/// Resolutions by which a fault's slip-free frequency and the nearest shaft harmonic must
+/// lie apart beyond their line windows to be told apart: a line's main lobe spreads a
+/// resolution either side of its bin (the Hann-free squared envelope's sinc), and a short
+/// record's raw-spectrum speed is itself uncertain by about a resolution over the
+/// harmonic's order, so a fault comb of a 1 s record on the IMS rig's ZA-2115 (BPFI =
+/// 8.91 f_r, 2.7 Hz from 9 f_r at 29.95 Hz) fixes a "shaft" at BPFI/9 that its own lines
+/// make (`synthetic_isolation -- --seconds 1`).
+pub const SHAFT_APART_RESOLUTIONS: f64 = 2.0;
+
+/// Whether the fault's slip-free frequency at the shaft speed `shaft_hz` (`shaft_ratio` =
+/// f_r / f) and the nearest shaft harmonic are resolved in a spectrum of resolution
+/// `resolution_hz`: their line windows lie [`SHAFT_APART_RESOLUTIONS`] apart.
+fn fault_apart_from_shaft(resolution_hz: f64, shaft_ratio: f64, shaft_hz: f64) -> bool {
+    let window = |f: f64| (super::envelope::LINE_TOLERANCE * f).max(resolution_hz);
+    let fault_hz = shaft_hz / shaft_ratio;
+    let harmonic_hz = (fault_hz / shaft_hz).round().max(1.0) * shaft_hz;
+    (fault_hz - harmonic_hz).abs()
+        > window(fault_hz) + window(harmonic_hz) + SHAFT_APART_RESOLUTIONS * resolution_hz
+}
+
+/// The line windows of the harmonics 1–5 of `fundamental_hz`, each widened by its order
+/// times the fundamental's own window and to the footprint of the line found in it.
+fn harmonic_intervals(spectrum: &EnvelopeSpectrum, fundamental_hz: f64) -> Vec<(f64, f64)> {
+    let uncertainty = line_half_width(spectrum, fundamental_hz);
+    (1..=5)
+        .map(|h| f64::from(h) * fundamental_hz)
+        .map(|f| {
+            let w = line_half_width(spectrum, f) + f / fundamental_hz * uncertainty;
+            spectrum.footprint((f - w, f + w))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::BearingKinematics;
+
+    /// f_r / f of each fault of a bearing, from its published kinematics.
+    fn ratios(k: BearingKinematics) -> [f64; 3] {
+        let f = k.fault_frequencies(1.0).unwrap();
+        [1.0 / f.bpfi_hz, 1.0 / f.bpfo_hz, 1.0 / f.ball_fault_hz]
+    }
+
+    #[test]
+    fn a_6203s_races_part_from_the_shaft_harmonics_in_long_records_only() {
+        // SKF 6203 at 29.95 Hz: BPFI 4.947 f_r is 1.59 Hz below 5 f_r, BPFO 3.053 f_r 1.59 Hz
+        // above 3 f_r, 2·BSF 3.987 f_r 0.39 Hz below 4 f_r. At 4 s (0.25 Hz) the races'
+        // windows (0.30 + 0.30 Hz, 0.25 + 0.25 Hz) and two resolutions (0.5 Hz) fit
+        // between; the ball's do not; at 1 s (1 Hz) none.
+        let [ir, or, ball] = ratios(BearingKinematics::skf_6203());
+        let fr = 29.95;
+        assert!(fault_apart_from_shaft(0.25, ir, fr));
+        assert!(fault_apart_from_shaft(0.25, or, fr));
+        assert!(!fault_apart_from_shaft(0.25, ball, fr));
+        for r in [ir, or, ball] {
+            assert!(!fault_apart_from_shaft(1.0, r, fr));
+        }
+        // SKF 6205: BPFI 5.415, BPFO 3.585, 2·BSF 4.714 f_r, 8.6–17.5 Hz from the nearest
+        // harmonic: apart at 1 s too.
+        for r in ratios(BearingKinematics::skf_6205()) {
+            assert!(fault_apart_from_shaft(1.0, r, fr));
+        }
+    }
 }

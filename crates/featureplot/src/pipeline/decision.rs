@@ -139,7 +139,7 @@ pub fn decide(
             let mut best = (Method::EnvelopeWhitened, 0.0f64);
             let mut detected_by = Vec::new();
             for m in methods {
-                if let Some(f) = m.fault(kind) {
+                if let Some(f) = m.fault(kind).filter(|f| f.counted()) {
                     if f.margin > best.1 {
                         best = (m.method, f.margin);
                     }
@@ -296,6 +296,7 @@ mod tests {
             lines,
             total_band_power: None,
             band_hz: None,
+            shaft_order: None,
         }
     }
 

@@ -63,6 +63,22 @@ pub struct MethodFault {
     pub total_band_power: Option<f64>,
     /// The band whose envelope gave the score (Hz), for the envelope methods.
     pub band_hz: Option<(f64, f64)>,
+    /// For the feature plot: the order of the shaft speed (a multiple of ½) that lies in
+    /// the fault's region while the envelope shows the shaft's own comb at a speed the raw
+    /// spectrum fixes ([`crate::pipeline::DiagnosisReport::shaft_lines`]). The plot's
+    /// segment averaging at a trial period T folds an event once a turn into one pulse per
+    /// segment at T = 1/(n f_r) and into two at T = 2/(n f_r), so the indicator there
+    /// answers to the shaft's periodicity as much as to the fault's, and the decision does
+    /// not count it. `None` otherwise, and for the envelope methods (which score without
+    /// the shaft's lines themselves: [`crate::methods::shaft_lines`]).
+    pub shaft_order: Option<f64>,
+}
+
+impl MethodFault {
+    /// Whether the decision counts this evidence (see [`Self::shaft_order`]).
+    pub fn counted(&self) -> bool {
+        self.shaft_order.is_none()
+    }
 }
 
 /// Everything one method found.

@@ -9,8 +9,9 @@
 //!    speed grid), not around that estimate: shaft harmonics can be masked or mimicked by
 //!    electrical lines near them. With only a range (tacholess), around a confident
 //!    estimate ± 2 % ([`BearingDiagnosis::searched_shaft`]), else over the whole range. A
-//!    nominal speed the shaft harmonics contradict within ± 20 % is warned of
-//!    ([`DiagnosisReport::speed_warning`]).
+//!    nominal speed the shaft harmonics contradict within ± 5 %, else ± 20 %, is warned
+//!    of ([`DiagnosisReport::speed_warning`]); within ± 5 % they also say where the
+//!    shaft's own lines are ([`crate::methods::shaft_lines`]).
 //! 3. *Prewhitening*: the cepstrum prewhitened signal, X(f)/|X(f)| (Borghesani et al.,
 //!    MSSP 36, 2013), removes discrete lines (shaft and electrical harmonics, gear meshes)
 //!    and equalises resonances, leaving the impulsive part.
@@ -20,7 +21,9 @@
 //!    sidebands pass), each fault keeping the band where its lines are clearest
 //!    ([`crate::methods::bands`]); and the dissertation's feature plot of the prewhitened
 //!    signal. Each gives a score per fault ([`evidence`]): the envelope scores are −log₂ of
-//!    the chance that noise scores as high ([`crate::methods::envelope`]). The kurtogram is
+//!    the chance that noise scores as high ([`crate::methods::envelope`]), beside the
+//!    shaft's own lines; a feature-plot region that holds an order n/2 of a shaft whose
+//!    comb the envelope shows is not counted ([`MethodFault::shaft_order`]). The kurtogram is
 //!    computed for the report only when [`BearingDiagnosis::kurtogram`] asks for it.
 //! 5. *Decision* ([`decision`]): 20 bits for the envelope methods (checked on healthy
 //!    records only), 3 for the feature plot; the primary fault keeps its support without
@@ -92,6 +95,14 @@ pub const SPEED_UNCERTAINTY: f64 = 0.02;
 /// a given speed that is wrong (a motor's rpm given for a belt-driven shaft, a misread
 /// nameplate): ± 20 %, less than the octave, whose shaft-harmonic combs share lines.
 pub const SPEED_CHECK: f64 = 0.2;
+
+/// How far from a nominal speed (relative) the shaft's own lines are looked for where the
+/// raw spectrum's harmonics show the shaft turning: an induction motor's rated slip (2–5 %),
+/// by which a nameplate's rated rpm lies below the speed at a lighter load and the
+/// synchronous rpm above the speed at full load. Narrower than [`SPEED_CHECK`]: on the
+/// CWRU rig a comb at 23.9 Hz, 0.8 × the shaft's 29.9 Hz, carries as much evidence as the
+/// shaft's own (`cwru_evaluation --speed-factor 0.97`).
+pub const NAMEPLATE_SPEED: f64 = 0.05;
 
 /// Smallest width of a demodulation band relative to the highest fault frequency searched.
 pub const MIN_BAND_FACTOR: f64 = 4.5;
@@ -195,10 +206,11 @@ pub struct BearingDiagnosis {
 pub struct DiagnosisReport {
     /// The speed refinement.
     pub speed: SpeedEstimate,
-    /// With a nominal speed: the shaft-harmonic estimate over ± [`SPEED_CHECK`] of it when
-    /// that is confident, outside the speeds searched, and at least as strong as the
-    /// estimate within them: the given speed is probably wrong, and the fault lines were
-    /// searched at the wrong place ([`DiagnosisReport::speed_warning`]).
+    /// With a nominal speed: the shaft-harmonic estimate over ± [`NAMEPLATE_SPEED`] of it,
+    /// else over ± [`SPEED_CHECK`], when that is confident, outside the speeds searched,
+    /// and at least as strong as the estimate within them: the given speed is probably
+    /// wrong, and the fault lines were searched at the wrong place
+    /// ([`DiagnosisReport::speed_warning`]).
     pub speed_check: Option<SpeedEstimate>,
     /// The shaft frequency the fault frequencies are centred on (Hz).
     pub shaft_hz: f64,
@@ -305,15 +317,19 @@ impl BearingDiagnosis {
         }
     }
 
-    /// The range the shaft harmonics are checked over ([`DiagnosisReport::speed_check`]):
-    /// ± [`SPEED_CHECK`] of a nominal speed, below the Nyquist frequency (none for a range).
-    fn speed_check_range(&self, fs: f64) -> Option<(f64, f64)> {
+    /// The ranges the shaft harmonics are checked over ([`DiagnosisReport::speed_check`]) and
+    /// the shaft's own lines may be looked for: ± [`SPEED_CHECK`] and ± [`NAMEPLATE_SPEED`]
+    /// of a nominal speed, below the Nyquist frequency (none for a range).
+    fn speed_check_range(&self, fs: f64) -> Option<((f64, f64), (f64, f64))> {
         let ShaftSpeed::Nominal { hz, .. } = self.speed else {
             return None;
         };
-        let top = (hz * (1.0 + SPEED_CHECK)).min(0.999 * fs / 2.0);
-        let bottom = hz * (1.0 - SPEED_CHECK);
-        (bottom < top).then_some((bottom, top))
+        let range = |r: f64| {
+            let top = (hz * (1.0 + r)).min(0.999 * fs / 2.0);
+            let bottom = hz * (1.0 - r);
+            (bottom < top).then_some((bottom, top))
+        };
+        Some((range(SPEED_CHECK)?, range(NAMEPLATE_SPEED)?))
     }
 
     /// The wide estimate when it contradicts the speeds `searched`: confident, outside
@@ -452,10 +468,15 @@ impl BearingDiagnosis {
         let (lo, hi) = self.speed.range_hz();
         // 2. Speed.
         let within = (lo, hi.min(0.999 * nyquist));
-        let (speed, speed_check, wide) = match self.speed_check_range(fs) {
-            Some(wide) => {
-                let [speed, wide] = refine_shaft_speeds_with(planner, signal, fs, [within, wide])?;
-                (speed, Self::contradicts(&speed, wide, (lo, hi)), Some(wide))
+        let (speed, speed_check, near) = match self.speed_check_range(fs) {
+            Some((wide, near)) => {
+                let [speed, wide, near] =
+                    refine_shaft_speeds_with(planner, signal, fs, [within, wide, near])?;
+                // A confident estimate within a nameplate's error is the likelier one: on
+                // the CWRU rig a comb at 0.8 × the shaft speed is as strong as the shaft's.
+                let check = Self::contradicts(&speed, near, (lo, hi))
+                    .or_else(|| Self::contradicts(&speed, wide, (lo, hi)));
+                (speed, check, Some(near))
             }
             None => (
                 refine_shaft_speed_with(planner, signal, fs, within.0, within.1)?,
@@ -485,11 +506,11 @@ impl BearingDiagnosis {
         // kurtogram (when asked).
         let min_band = (MIN_BAND_FACTOR * f_max).min(nyquist);
         // The shaft's own lines are looked for at the speed its raw harmonics show, beyond
-        // the given speed's range too when their comb there carries the evidence the
-        // shaft's lines need and more than within it (a nameplate speed a few per cent
-        // off: the fault combs' slip allowance still reaches the fault's lines, but the
-        // shaft's harmonics lie where the shaft turns).
-        let lines_speed = wide
+        // the given speed's range too (within ± NAMEPLATE_SPEED) when their comb there
+        // carries the evidence the shaft's lines need and more than within it (a nameplate
+        // speed a few per cent off: the fault combs' slip allowance still reaches the
+        // fault's lines, but the shaft's harmonics lie where the shaft turns).
+        let lines_speed = near
             .filter(|w| {
                 !(lo..=hi).contains(&w.estimated_hz)
                     && w.evidence_bits >= SPEED_CONFIDENCE_BITS
@@ -558,6 +579,16 @@ impl BearingDiagnosis {
         } else {
             (None, Some("switched off".to_string()))
         };
+        // The shaft's own comb in the whole-band envelope (reported; with the speed the raw
+        // spectrum fixes, it also mutes the feature plot's regions that hold a shaft
+        // order n/2: `MethodFault::shaft_order`).
+        let shaft_comb = shaft_lines
+            .and_then(|search| score_shaft_comb(&whole, &search, &[]))
+            .filter(|c| c.score >= SHAFT_COMB_BITS);
+        let locked_shaft_hz = shaft_comb
+            .as_ref()
+            .filter(|_| shaft_lines.is_some_and(|s| s.locked))
+            .map(|c| c.shaft_hz);
         if let Some(r) = &plot {
             let t = self.thresholds.feature_plot;
             methods.push(MethodEvidence {
@@ -576,6 +607,13 @@ impl BearingDiagnosis {
                         band_metrics: Vec::new(),
                         total_band_power: None,
                         band_hz: None,
+                        shaft_order: locked_shaft_hz.and_then(|f| {
+                            shaft_order_within(
+                                f,
+                                i.center_hz - i.half_width_hz,
+                                i.center_hz + i.half_width_hz,
+                            )
+                        }),
                     })
                     .collect(),
             });
@@ -628,9 +666,6 @@ impl BearingDiagnosis {
             .first()
             .and_then(|f| index(f.kind))
             .map_or_else(|| whole.clone(), |i| bands.best_of(i).1.clone());
-        let shaft_comb = shaft_lines
-            .and_then(|search| score_shaft_comb(&whole, &search, &[]))
-            .filter(|c| c.score >= SHAFT_COMB_BITS);
         let report = DiagnosisReport {
             speed,
             speed_check,
@@ -687,6 +722,7 @@ impl BearingDiagnosis {
                 .collect(),
             total_band_power: Some(spectrum.total_band_power(&measured)),
             band_hz: Some(band),
+            shaft_order: None,
         }
     }
 
@@ -763,5 +799,36 @@ impl DiagnosisReport {
     /// of a record too short for its regions).
     pub fn method(&self, method: Method) -> Option<&MethodEvidence> {
         self.methods.iter().find(|e| e.method == method)
+    }
+}
+/// The lowest order n/2 ≥ 1 (n a whole number) of `shaft_hz` within [`low_hz`, `high_hz`],
+/// if any.
+fn shaft_order_within(shaft_hz: f64, low_hz: f64, high_hz: f64) -> Option<f64> {
+    let half = 0.5 * shaft_hz;
+    let n = (low_hz / half).ceil().max(2.0);
+    (n * half <= high_hz).then_some(0.5 * n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shaft_order_within;
+
+    #[test]
+    fn feature_plot_regions_find_the_shaft_orders_they_hold() {
+        // The SKF 6205 at 29.95 Hz, regions ± 3 %: BPFO 3.585 f_r holds 3.5, BPFI 5.415 f_r
+        // 5.5, 2·BSF 4.714 f_r (4.57–4.86) no multiple of ½; the 6203's BPFI 4.947 f_r holds 5.
+        let fr = 29.95;
+        let region = |order: f64| (order * fr * 0.97, order * fr * 1.03);
+        let within = |order: f64| {
+            let (lo, hi) = region(order);
+            shaft_order_within(fr, lo, hi)
+        };
+        assert_eq!(within(3.585), Some(3.5));
+        assert_eq!(within(5.415), Some(5.5));
+        assert_eq!(within(4.714), None);
+        assert_eq!(within(4.947), Some(5.0));
+        // The lowest order counted is 1 (½ f_r is not a once-a-turn event's).
+        assert_eq!(shaft_order_within(fr, 0.1 * fr, 0.6 * fr), None);
+        assert_eq!(shaft_order_within(fr, 0.1 * fr, 1.1 * fr), Some(1.0));
     }
 }

@@ -103,6 +103,8 @@ pub(crate) fn combine(pieces: Vec<(DiagnosisReport, OwnTable)>, seconds: f64) ->
                     let mut out = (*best).clone();
                     out.score = score;
                     out.margin = score / out.threshold;
+                    // A feature-plot region on the shaft's harmonic in any piece.
+                    out.shaft_order = of_pieces.iter().find_map(|x| x.shaft_order);
                     out
                 })
                 .collect(),
