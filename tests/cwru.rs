@@ -28,7 +28,7 @@
 //! The full table is in docs/REPRODUCTION.md (`cargo run --release --example cwru_evaluation`).
 
 use machdiag::featureplot::methods::textbook::TextbookEnvelope;
-use machdiag::featureplot::pipeline::{BearingDiagnosis, DiagnosisReport, Method, ShaftSpeed};
+use machdiag::featureplot::pipeline::{BearingDiagnosis, Method, ShaftSpeed};
 use machdiag::featureplot::preprocess::decimate;
 use machdiag::featureplot::{Baseline, BearingAnalysis, BearingKinematics, FaultKind, Verdict};
 use machdiag::input::{cwru_dir, cwru_manifest, cwru_samples, CwruRecord};
@@ -154,18 +154,6 @@ fn fused_diagnosis_is_right_where_the_peer_is() {
     }
 }
 
-/// The fused diagnosis of the record `name` given its stored rpm × `factor`.
-fn fused_at(all: &[CwruRecord], name: &str, factor: f64) -> DiagnosisReport {
-    let r = by_name(all, name);
-    let (x, fs) = samples(r);
-    BearingDiagnosis::new(
-        BearingKinematics::skf_6205(),
-        ShaftSpeed::nominal(factor * r.rpm / 60.0),
-    )
-    .run(&x, fs)
-    .unwrap()
-}
-
 #[test]
 fn a_speed_three_percent_low_finds_the_shaft_where_it_turns() {
     // File 118 given 0.97 × its stored 1796 rpm: within ± 20 % the raw spectrum holds a
@@ -178,9 +166,15 @@ fn a_speed_three_percent_low_finds_the_shaft_where_it_turns() {
     if all.is_empty() {
         return;
     }
-    let name = "cwru_de12k_b007_0hp_118";
-    let shaft_hz = by_name(&all, name).rpm / 60.0;
-    let got = fused_at(&all, name, 0.97);
+    let r = by_name(&all, "cwru_de12k_b007_0hp_118");
+    let (x, fs) = samples(r);
+    let shaft_hz = r.rpm / 60.0;
+    let got = BearingDiagnosis::new(
+        BearingKinematics::skf_6205(),
+        ShaftSpeed::nominal(0.97 * shaft_hz),
+    )
+    .run(&x, fs)
+    .unwrap();
     let comb = got.shaft_lines.as_ref().expect("the shaft's comb");
     assert!(
         (comb.shaft_hz / shaft_hz - 1.0).abs() < 0.005,
@@ -193,29 +187,6 @@ fn a_speed_three_percent_low_finds_the_shaft_where_it_turns() {
         "speed warning at {} Hz",
         check.estimated_hz
     );
-}
-
-#[test]
-fn a_ball_fault_only_the_feature_plot_finds_keeps_its_verdict_three_percent_off() {
-    // File 222 (0.021 in ball, 0 hp): its ball evidence is the feature plot's (margin 1.13
-    // with the stored rpm; the envelope methods stay below 1). Given 3 % high, its regions
-    // (± 3 %) centred on the given speed put the ball frequency on their edge, and before
-    // 2026-12-22 it read `healthy` (0.5); the feature plot is now centred on the shaft
-    // speed the raw spectrum shows within ± 5 % when that contradicts the given one. The
-    // label is the reference.
-    let all = records();
-    if all.is_empty() {
-        return;
-    }
-    for factor in [0.97, 1.03] {
-        let got = fused_at(&all, "cwru_de12k_b021_0hp_222", factor);
-        assert_eq!(
-            got.verdict(),
-            Verdict::Ball,
-            "{factor} x: {:?}",
-            got.decision
-        );
-    }
 }
 
 /// The textbook squared-envelope comparator's verdicts by its NumPy peer

@@ -564,18 +564,11 @@ impl BearingDiagnosis {
         ];
         let (plot, skipped) = if self.feature_plot {
             // The feature plot of the whitened signal (its own whitening switched off: the
-            // same result without a second pair of FFTs), centred on the given speed, or on
-            // the shaft speed the raw spectrum shows within ± NAMEPLATE_SPEED when that
-            // contradicts it (its regions are ± 3 % wide: a nameplate speed 3 % off puts the
-            // fault on their edge). Not on the speed check's ± 20 % estimate: on rigid
-            // machines at high loads the ball-pass compliance comb can pass for a shaft's
-            // there, and `model_generalization` then lost margins of 11 → 4.8.
-            let fp_shaft = if lines_speed == speed {
-                shaft
-            } else {
-                lines_speed.estimated_hz
-            };
-            let analysis = BearingAnalysis::new(self.kinematics, fp_shaft).map(|mut a| {
+            // same result without a second pair of FFTs).
+            // Centred on the given speed (a contradicting speed-check estimate is not used:
+            // on rigid machines at high loads the ball-pass compliance comb can pass for
+            // one, and `model_generalization` then lost margins of 11 → 4.8).
+            let analysis = BearingAnalysis::new(self.kinematics, shaft).map(|mut a| {
                 a.preprocessing.whiten = false;
                 a
             });
