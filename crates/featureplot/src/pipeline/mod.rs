@@ -801,7 +801,8 @@ impl DiagnosisReport {
         self.methods.iter().find(|e| e.method == method)
     }
 }
-/// The lowest order n/2 ≥ 1 (n a whole number) of `shaft_hz` within [`low_hz`, `high_hz`],
+
+/// The lowest order n/2 ≥ 1 (n a whole number) of `shaft_hz` from `low_hz` to `high_hz`,
 /// if any.
 fn shaft_order_within(shaft_hz: f64, low_hz: f64, high_hz: f64) -> Option<f64> {
     let half = 0.5 * shaft_hz;
