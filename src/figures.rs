@@ -291,8 +291,23 @@ pub fn fused_figure(
             .methods
             .iter()
             .map(|m| {
+                // A feature-plot region on an order of a shaft whose comb the envelope shows
+                // is not counted (`MethodFault::shaft_order`): the legend says so.
+                let muted: Vec<String> = m
+                    .faults
+                    .iter()
+                    .filter_map(|f| {
+                        f.shaft_order
+                            .map(|n| format!("{} on {n} × shaft", f.kind.name().replace('_', " ")))
+                    })
+                    .collect();
+                let name = m.method.name().replace('_', " ");
                 (
-                    m.method.name().replace('_', " "),
+                    if muted.is_empty() {
+                        name
+                    } else {
+                        format!("{name} (not counted: {})", muted.join(", "))
+                    },
                     kinds
                         .iter()
                         .map(|&k| m.fault(k).map_or(f64::NAN, |f| f.margin))
