@@ -199,7 +199,12 @@ fn line_rate(l: &CombLine, search: &CombSearch) -> f64 {
 
 /// The search window's half-width of a line at `f_hz` (Hz).
 pub fn line_half_width(spectrum: &EnvelopeSpectrum, f_hz: f64) -> f64 {
-    (LINE_TOLERANCE * f_hz).max(spectrum.resolution_hz)
+    line_half_width_at(spectrum.resolution_hz, f_hz)
+}
+
+/// [`line_half_width`] in a spectrum of resolution `resolution_hz`.
+pub(crate) fn line_half_width_at(resolution_hz: f64, f_hz: f64) -> f64 {
+    (LINE_TOLERANCE * f_hz).max(resolution_hz)
 }
 
 /// One line of a fault's evidence.
@@ -509,18 +514,27 @@ pub fn explained_intervals(
             centres.push((h as f64 * ftf, h as f64 * slip * ftf));
         }
     }
-    // The fundamental itself is known to within one line window (the comb accepts lines
-    // that far from it), so a line of order f/f₀ is uncertain by that order times it.
-    let fundamental_uncertainty = line_half_width(spectrum, fundamental_hz);
     centres
         .into_iter()
         .filter(|&(f, _)| f > 0.0)
-        .map(|(f, extra)| {
-            let w =
-                line_half_width(spectrum, f) + extra + f / fundamental_hz * fundamental_uncertainty;
-            spectrum.footprint((f - w, f + w))
-        })
+        .map(|(f, extra)| explained_interval(spectrum, f, extra, fundamental_hz))
         .collect()
+}
+
+/// The interval a fault line at `f_hz` of a comb whose fundamental is `fundamental_hz`
+/// occupies: its line window, widened by `extra_hz` (its sideband's slip) and by its order
+/// f/f₀ times the fundamental's own window (the comb accepts a fundamental that far off),
+/// then to the footprint of the line found in it.
+pub(crate) fn explained_interval(
+    spectrum: &EnvelopeSpectrum,
+    f_hz: f64,
+    extra_hz: f64,
+    fundamental_hz: f64,
+) -> (f64, f64) {
+    let w = line_half_width(spectrum, f_hz)
+        + extra_hz
+        + f_hz / fundamental_hz * line_half_width(spectrum, fundamental_hz);
+    spectrum.footprint((f_hz - w, f_hz + w))
 }
 
 #[cfg(test)]

@@ -35,6 +35,7 @@
 use crate::diagnosis::FaultKind;
 use crate::methods::speed::{SpeedEstimate, SPEED_CONFIDENCE_BITS, SPEED_LINE_CAP_BITS};
 
+use super::combs::{explained_interval, line_half_width_at};
 use super::envelope::{
     explained_intervals, line_half_width, score_comb, score_fault, CombLine, CombSearch,
     EnvelopeSpectrum, FaultEvidence, LineEvidence, LineOffset,
@@ -236,23 +237,18 @@ pub const SHAFT_APART_RESOLUTIONS: f64 = 2.0;
 /// f_r / f) and the nearest shaft harmonic are resolved in a spectrum of resolution
 /// `resolution_hz`: their line windows lie [`SHAFT_APART_RESOLUTIONS`] apart.
 fn fault_apart_from_shaft(resolution_hz: f64, shaft_ratio: f64, shaft_hz: f64) -> bool {
-    let window = |f: f64| (super::envelope::LINE_TOLERANCE * f).max(resolution_hz);
+    let window = |f: f64| line_half_width_at(resolution_hz, f);
     let fault_hz = shaft_hz / shaft_ratio;
     let harmonic_hz = (fault_hz / shaft_hz).round().max(1.0) * shaft_hz;
     (fault_hz - harmonic_hz).abs()
         > window(fault_hz) + window(harmonic_hz) + SHAFT_APART_RESOLUTIONS * resolution_hz
 }
 
-/// The line windows of the harmonics 1–5 of `fundamental_hz`, each widened by its order
-/// times the fundamental's own window and to the footprint of the line found in it.
+/// The intervals of the harmonics 1–5 of `fundamental_hz`, as
+/// [`explained_intervals`] takes them (without their sidebands).
 fn harmonic_intervals(spectrum: &EnvelopeSpectrum, fundamental_hz: f64) -> Vec<(f64, f64)> {
-    let uncertainty = line_half_width(spectrum, fundamental_hz);
     (1..=5)
-        .map(|h| f64::from(h) * fundamental_hz)
-        .map(|f| {
-            let w = line_half_width(spectrum, f) + f / fundamental_hz * uncertainty;
-            spectrum.footprint((f - w, f + w))
-        })
+        .map(|h| explained_interval(spectrum, f64::from(h) * fundamental_hz, 0.0, fundamental_hz))
         .collect()
 }
 
