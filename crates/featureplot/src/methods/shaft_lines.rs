@@ -123,13 +123,17 @@ pub struct ShaftSearch {
     /// The rolling elements' slip (a fraction) by which a fault's lines are uncertain
     /// ([`crate::methods::envelope::explained_intervals`]).
     pub slip: f64,
-    /// Whether the raw spectrum's shaft harmonics fix the speed (evidence ≥
-    /// [`SPEED_CONFIDENCE_BITS`]): the shaft's harmonics are then known to the lines'
-    /// tolerance, a fault's lines only to its slip.
-    pub locked: bool,
 }
 
 impl ShaftSearch {
+    /// Whether the raw spectrum's shaft harmonics fix the speed: the comb is then looked
+    /// for at one speed ± the lines' tolerance with every line counting in full
+    /// ([`Self::from_estimate`]), and the shaft's harmonics are known to that tolerance, a
+    /// fault's lines only to its slip.
+    pub fn locked(&self) -> bool {
+        self.cap_bits.is_infinite()
+    }
+
     /// From the speed refinement's estimate ([`crate::methods::speed`]). A once-a-turn event
     /// is locked to the shaft, so where the raw spectrum's shaft harmonics show the speed
     /// (evidence ≥ [`SPEED_CONFIDENCE_BITS`]; the first harmonic is not needed here, as it is
@@ -149,14 +153,12 @@ impl ShaftSearch {
                 range_hz: (f * (1.0 - tolerance), f * (1.0 + tolerance)),
                 cap_bits: f64::INFINITY,
                 slip,
-                locked: true,
             }
         } else {
             Self {
                 range_hz: estimate.range_hz,
                 cap_bits: SPEED_LINE_CAP_BITS,
                 slip,
-                locked: false,
             }
         }
     }
@@ -189,7 +191,7 @@ pub fn score_fault_beside_shaft(
     // shaft puts it there to the lines' tolerance, the fault only by a slip just so (a
     // healthy 6203 beside knocks: BPFI 4.947 f_r, read 1.1 % fast as 5 f_r with its
     // sidebands on the other harmonics, every line of it the shaft's).
-    if shaft_search.locked
+    if shaft_search.locked()
         && fault_apart_from_shaft(spectrum.resolution_hz, search.shaft_ratio, shaft.shaft_hz)
     {
         let mut without_shaft = excluded.to_vec();
@@ -203,7 +205,7 @@ pub fn score_fault_beside_shaft(
     // (9 ± m) × BPFI/9, a speed 1 % low, and on a 6205 an inner race's 3·BPFI ± f_r of
     // 15–17 × a speed 1.3 % high.
     let mut without_fault = excluded.to_vec();
-    if shaft_search.locked && search.kind != FaultKind::InnerRace {
+    if shaft_search.locked() && search.kind != FaultKind::InnerRace {
         without_fault.extend(harmonic_intervals(spectrum, plain.fundamental_hz));
     } else {
         without_fault.extend(explained_intervals(

@@ -587,7 +587,7 @@ impl BearingDiagnosis {
             .filter(|c| c.score >= SHAFT_COMB_BITS);
         let locked_shaft_hz = shaft_comb
             .as_ref()
-            .filter(|_| shaft_lines.is_some_and(|s| s.locked))
+            .filter(|_| shaft_lines.is_some_and(|s| s.locked()))
             .map(|c| c.shaft_hz);
         if let Some(r) = &plot {
             let t = self.thresholds.feature_plot;
