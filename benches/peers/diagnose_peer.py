@@ -413,10 +413,7 @@ def apart_from_shaft(search, f_shaft, sp):
 def harmonic_windows(f, sp):
     """The windows of the harmonics 1-5 of f, each widened by its order times the
     fundamental's window and to the footprint of the line found in it."""
-    res = sp[2]
-    u = max(LINE_TOL * f, res)
-    return [footprint(sp, c - max(LINE_TOL * c, res) - c / f * u, c + max(LINE_TOL * c, res) + c / f * u)
-            for c in (h * f for h in range(1, 6))]
+    return [line_interval(sp, h * f, 0.0, f) for h in range(1, 6)]
 
 
 def weakest_harmonic(lines):
@@ -446,7 +443,6 @@ def footprint(sp, lo, hi):
 
 
 def explained(search, f, sp):
-    res = sp[2]
     kind, _, sr, cr = search
     fr, ftf = sr * f, cr * f
     orders = 4 if kind == "inner" else 2
@@ -466,13 +462,17 @@ def explained(search, f, sp):
     if kind == "ball":
         out.append((0.5 * f, 0.0))
         out += [(h * ftf, h * SLIP * ftf) for h in range(1, 6)]
-    # Each line's own window, its shaft/cage slip, and the fundamental's window carried to
-    # the line's order.
+    return [line_interval(sp, c, x, f) for c, x in out if c > 0]
+
+
+def line_interval(sp, c, x, f):
+    """The interval a line at c of a comb with fundamental f occupies: its own window, its
+    shaft/cage slip x, and the fundamental's window carried to the line's order, widened to
+    the footprint of the line found there (combs.rs, explained_interval)."""
+    res = sp[2]
     u = max(LINE_TOL * f, res)
-    # ... and widened to the footprint of the line found there.
-    return [footprint(sp, c - max(LINE_TOL * c, res) - x - c / f * u,
-                      c + max(LINE_TOL * c, res) + x + c / f * u)
-            for c, x in out if c > 0]
+    w = max(LINE_TOL * c, res) + x + c / f * u
+    return footprint(sp, c - w, c + w)
 
 
 def total_band_power(sp, lines):
