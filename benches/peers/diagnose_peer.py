@@ -20,7 +20,9 @@ and pipeline/decision.rs, not from the Rust code:
   threshold 20 bits; the primary fault the one keeping its support without the other
   detected faults' lines (each line's interval widened to its skirt, w sqrt(R - 1)) (when none does, the largest margin among the faults each of whose
   comb harmonics alone reaches the threshold, else the largest margin); a second fault
-  reported with own margin >= 1 and >= 1/4 of the first.
+  reported with own margin >= 1 and >= 1/4 of the first, or with a band of its own (a band
+  where, without the first's lines, it reaches the threshold less log2(bands) and scores at
+  least as high as the first does there).
 
 The feature plot (the Rust pipeline's third voice) is not part of the peer.
 
@@ -38,6 +40,10 @@ Run:
       # each fault's whole-band envelope power in its lines' windows (faultBandMetrics)
   python3 benches/peers/diagnose_peer.py --textbook DIR [--seconds S]  # the comparator
   python3 benches/peers/diagnose_peer.py --bench        # timing on 10 s of noise at 12 and 48 kHz
+  python3 benches/peers/diagnose_peer.py --pairs [--binary target/release/machdiag]
+      # two faults together (python/tests/conftest.py's impact trains, 4 s at 12 kHz): each
+      # pair in resonances of their own (2.5 / 4.5 kHz) and in one shared one (3 kHz), five
+      # seeds; with --binary also the command line's verdict
 """
 import argparse
 import csv
@@ -535,6 +541,18 @@ def diagnose(x, fs, shaft_hz, g):
             best = max(best, (beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0] - c) / THRESHOLD)
         return best
 
+    def own_band(weak, strong):
+        """The weaker fault's best margin, its lines beside the stronger's taken away, over the
+        bands where it then scores at least as high as the stronger fault (decision.rs)."""
+        best = 0.0
+        for sp in spectra:
+            s_score, f_strong = beside_shaft(sp, by_kind[strong], shaft_hz)[:2]
+            ex = explained(by_kind[strong], f_strong, sp)
+            w_score = beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0]
+            if w_score >= s_score:
+                best = max(best, (w_score - cost) / THRESHOLD)
+        return best
+
     detected = [k for k in order if margins[k]["margin"] >= 1]
     primary = detected[0]
     if len(detected) > 1:
@@ -549,7 +567,10 @@ def diagnose(x, fs, shaft_hz, g):
         if k == primary:
             continue
         o = min(own(k, r) for r in reported)
-        if o >= 1 and o >= DOMINANCE * margins[primary]["margin"]:
+        # Or a band of its own: a strong fault's modulation products fill another comb only
+        # where the strong fault itself is stronger.
+        if (o >= 1 and o >= DOMINANCE * margins[primary]["margin"]) or \
+                min(own_band(k, r) for r in reported) >= 1:
             reported.append(k)
     return ("multiple" if len(reported) > 1 else primary + ("_race" if primary != "ball" else "")), margins
 
@@ -656,6 +677,46 @@ def textbook(folder, seconds):
     print(f"textbook peer: {right}/{len(rows)} verdicts match the label")
 
 
+def pairs(binary=None):
+    """The verdicts on two faults together: equal impact trains of each pair of faults
+    (python/tests/conftest.py's textbook model), in resonances of their own and in a shared
+    one, 4 s at 12 kHz, noise 0.5 RMS."""
+    import subprocess
+    import tempfile
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python", "tests"))
+    from conftest import impacts
+    fs, fr = 12_000.0, 29.95
+    g = SKF6205
+    train = {"inner": lambda res, seed: impacts(g["bpfi"] * fr, fs=fs, seconds=4.0, shaft_hz=fr,
+                                                resonance_hz=res, noise=0.0, seed=seed),
+             "outer": lambda res, seed: impacts(g["bpfo"] * fr, fs=fs, seconds=4.0,
+                                                resonance_hz=res, noise=0.0, seed=seed),
+             "ball": lambda res, seed: impacts(g["ball"] * fr, fs=fs, seconds=4.0,
+                                               shaft_hz=g["ftf"] * fr, resonance_hz=res,
+                                               noise=0.0, seed=seed)}
+    counts = {}
+    for a, b in (("inner", "outer"), ("outer", "ball"), ("inner", "ball")):
+        for own, (ra, rb) in (("own", (2_500.0, 4_500.0)), ("shared", (3_000.0, 3_000.0))):
+            for seed in range(1, 6):
+                x = train[a](ra, seed) + train[b](rb, seed + 100)
+                x = (x + 0.5 * np.random.default_rng(seed + 1000).standard_normal(len(x)))
+                x = x.astype("<f4").astype(float)
+                verdict, _ = diagnose(x, fs, fr, g)
+                line = f"{a} + {b}, resonances {own:6s} seed {seed}: peer {verdict}"
+                if binary:
+                    with tempfile.NamedTemporaryFile(suffix=".f32") as f:
+                        x.astype("<f4").tofile(f.name)
+                        out = subprocess.run([binary, "diagnose", f.name, "--fs", str(fs),
+                                              "--shaft-hz", str(fr), "--bearing", "skf-6205",
+                                              "--json"], capture_output=True, text=True)
+                    import json
+                    line += f", machdiag {json.loads(out.stdout)['verdict']}"
+                print(line, flush=True)
+                counts[own] = counts.get(own, 0) + (verdict == "multiple")
+    for own, c in counts.items():
+        print(f"resonances {own}: {c}/15 multiple (peer)")
+
+
 def bench(repeat):
     for fs in (12_000.0, 48_000.0):
         n = int(10 * fs)
@@ -680,6 +741,8 @@ if __name__ == "__main__":
     p.add_argument("--textbook")
     p.add_argument("--seconds", type=float)
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--pairs", action="store_true")
+    p.add_argument("--binary", help="with --pairs: the machdiag command line to run too")
     a = p.parse_args()
     if a.cwru:
         cwru(a.cwru, a.band_power, a.records)
@@ -687,6 +750,8 @@ if __name__ == "__main__":
         textbook(a.textbook, a.seconds)
     if a.bench:
         bench(a.repeat)
-    if not (a.cwru or a.bench or a.textbook):
+    if a.pairs:
+        pairs(a.binary)
+    if not (a.cwru or a.bench or a.textbook or a.pairs):
         p.print_help()
         sys.exit(2)

@@ -108,7 +108,8 @@ impl Diagnosis {
 
     /// The evidence behind the verdict: each fault's decision (margin, method,
     /// `detected_by`, `own_margin` after the lines other faults explain are removed,
-    /// `reported`) — `to_dict()["decision"]`. Every method's lines are in
+    /// `own_band_margin` in a band where it then outscores them, `reported`) —
+    /// `to_dict()["decision"]`. Every method's lines are in
     /// `to_dict()["methods"]`, each with its window's `band_metrics` (MATLAB
     /// `faultBandMetrics`: peak amplitude and frequency, band power) and each fault's
     /// `total_band_power`.

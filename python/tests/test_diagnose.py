@@ -191,6 +191,33 @@ def test_envelope_margins_equal_numpy_peer():
             assert power[name] == pytest.approx(margins[key]["whole_band_power"], rel=5e-4, abs=0.0), (kind, name)
 
 
+def test_two_faults_in_resonances_of_their_own_are_multiple_like_the_peer():
+    # An outer-race defect strikes the housing directly, an inner-race or ball defect
+    # through the rolling elements: impacts of two faults can ring resonances of their own.
+    # Equal impact trains at 2.5 and 4.5 kHz are `multiple` in the package and in the
+    # NumPy peer (its rule written from decision.rs: a second fault with a band where,
+    # without the first's lines, it outscores the first); the peer's --pairs run gives
+    # 15/15 of these records `multiple`.
+    spec = importlib.util.spec_from_file_location("diagnose_peer", REPO / "benches" / "peers" / "diagnose_peer.py")
+    peer = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(peer)
+    trains = {
+        "inner_race": lambda res, seed: impacts(F["bpfi"], fs=FS, seconds=4.0, shaft_hz=FR,
+                                                resonance_hz=res, noise=0.0, seed=seed),
+        "outer_race": lambda res, seed: impacts(F["bpfo"], fs=FS, seconds=4.0,
+                                                resonance_hz=res, noise=0.0, seed=seed),
+        "ball": lambda res, seed: impacts(F["ball_fault"], fs=FS, seconds=4.0, shaft_hz=F["ftf"],
+                                          resonance_hz=res, noise=0.0, seed=seed),
+    }
+    for a, b in (("inner_race", "outer_race"), ("outer_race", "ball"), ("inner_race", "ball")):
+        x = trains[a](2_500.0, 3) + trains[b](4_500.0, 103)
+        x = x + 0.5 * np.random.default_rng(1003).standard_normal(len(x))
+        r = machdiag.diagnose(x, FS, rpm=RPM, bearing="skf-6205")
+        reported = {f["kind"] for f in r.evidence if f["reported"]}
+        assert r.verdict == "multiple" and reported == {a, b}, (a, b, r.evidence)
+        assert peer.diagnose(x, FS, FR, peer.SKF6205)[0] == "multiple", (a, b)
+
+
 @pytest.mark.parametrize("record, fs, rpm, want", [
     ("cwru_de12k_ir007_0hp_105", 12_000.0, 1797.0, "inner_race"),
     ("cwru_de12k_ir021_1hp_210_fe", 12_000.0, 1772.0, "inner_race"),

@@ -83,6 +83,76 @@ fn two_faults_together_are_multiple() {
 }
 
 #[test]
+fn two_faults_that_ring_resonances_of_their_own_are_multiple() {
+    // An outer-race defect strikes the housing directly, an inner-race or ball defect
+    // through the rolling elements: their impacts can ring different resonances. Each
+    // fault here alone is named right; the two together, with equal impacts, each in a
+    // band of its own (2.5 and 4.5 kHz), are `multiple` whatever the ratio of their margins
+    // (the whole-record rule alone, a quarter of the first margin, reported one fault in 4
+    // of the nine 4 s records and in both 12 s ones).
+    let bearing = BearingKinematics::skf_6205();
+    // A fault's impacts on the machine (shaft harmonics, noise), or alone.
+    let one = |kind: Option<FaultKind>, resonance_hz: f64, machine: bool, seed: u64, t: f64| {
+        let mut s = SyntheticBearing::new(bearing, SHAFT, FS, t)
+            .with_noise(if machine { 0.35 } else { 0.0 })
+            .with_seed(seed);
+        if let Some(k) = kind {
+            s = s.with_fault(k, 1.0);
+        }
+        if !machine {
+            s.shaft_harmonics.clear();
+        }
+        s.resonance_hz = resonance_hz;
+        s.generate().expect("valid synthetic settings")
+    };
+    let add = |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(p, q)| p + q).collect() };
+    let run = |x: &[f64]| {
+        BearingDiagnosis::new(bearing, ShaftSpeed::nominal(SHAFT))
+            .run(x, FS)
+            .expect("pipeline runs")
+    };
+    // Each pair with three seeds, 4 s; and two records of 12 s, analysed in two pieces.
+    let pairs = [
+        (FaultKind::InnerRace, FaultKind::OuterRace),
+        (FaultKind::Ball, FaultKind::OuterRace),
+        (FaultKind::InnerRace, FaultKind::Ball),
+    ];
+    let cases = pairs
+        .into_iter()
+        .flat_map(|(a, b)| (1..=3u64).map(move |seed| (a, b, seed, 4.0)))
+        .chain([
+            (FaultKind::InnerRace, FaultKind::OuterRace, 2, 12.0),
+            (FaultKind::Ball, FaultKind::OuterRace, 2, 12.0),
+        ]);
+    for (a, b, seed, t) in cases {
+        let xa = one(Some(a), 2_500.0, true, seed, t);
+        let xb = one(Some(b), 4_500.0, false, seed + 10, t);
+        let b_alone = add(&xb, &one(None, 4_500.0, true, seed + 20, t));
+        for (x, kind) in [(&xa, a), (&b_alone, b)] {
+            let r = run(x);
+            assert_eq!(
+                r.verdict(),
+                kind.into(),
+                "{kind:?} alone, seed {seed}, {t} s"
+            );
+        }
+        let r = run(&add(&xa, &xb));
+        let reported: Vec<FaultKind> = r
+            .decision
+            .faults
+            .iter()
+            .filter(|f| f.reported)
+            .map(|f| f.kind)
+            .collect();
+        assert!(
+            r.verdict() == Verdict::Multiple && reported.contains(&a) && reported.contains(&b),
+            "{a:?} + {b:?}, seed {seed}, {t} s: {:?}",
+            r.decision
+        );
+    }
+}
+
+#[test]
 fn healthy_machines_are_healthy() {
     for (i, bearing) in [
         BearingKinematics::skf_6205(),

@@ -94,6 +94,9 @@ pub struct BandSearch {
     /// Per fault (in the order of the searches): the index of its best band and its
     /// evidence there, the score already reduced by [`BandSearch::cost_bits`].
     pub best: Vec<(usize, FaultEvidence)>,
+    /// Per fault (in the order of the searches), its score in every band (in the order of
+    /// [`BandSearch::bands`]), not reduced by the cost.
+    pub scores: Vec<Vec<f64>>,
     /// log₂ of the number of bands: the look-elsewhere cost of the search.
     pub cost_bits: f64,
 }
@@ -196,30 +199,34 @@ fn search_bands_planned(
     }
     drop(local);
     let cost = (bands.len() as f64).log2();
+    let mut scores = Vec::with_capacity(searches.len());
     let best = searches
         .iter()
         .map(|s| {
-            spectra
+            let mut all = Vec::with_capacity(spectra.len());
+            let best = spectra
                 .iter()
                 .enumerate()
                 .map(|(i, spec)| {
-                    (
-                        i,
-                        score_fault_beside_shaft(spec, s, shaft, SHAFT_COMB_BITS, &[]),
-                    )
+                    let e = score_fault_beside_shaft(spec, s, shaft, SHAFT_COMB_BITS, &[]);
+                    all.push(e.score);
+                    (i, e)
                 })
                 .max_by(|a, b| a.1.score.total_cmp(&b.1.score))
                 .map(|(i, mut e)| {
                     e.score -= cost;
                     (i, e)
                 })
-                .expect("at least one band")
+                .expect("at least one band");
+            scores.push(all);
+            best
         })
         .collect();
     Ok(BandSearch {
         bands: bands.to_vec(),
         spectra,
         best,
+        scores,
         cost_bits: cost,
     })
 }

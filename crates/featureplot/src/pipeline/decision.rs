@@ -26,8 +26,15 @@
 //!    largest margin when no comb is that complete.
 //! 5. A second fault is reported (`multiple`) only when it has support of its own: its own
 //!    margin without the reported faults' lines reaches 1 and at least [`DOMINANCE`] of the
-//!    first fault's margin. A fractional harmonic, a shared harmonic (3·BPFO ≈ 2·BPFI in
-//!    deep-groove bearings) or a sideband of the first fault does not count.
+//!    first fault's margin, or it has a *band of its own*: a band of the band search where,
+//!    without the reported faults' lines, it reaches its threshold and scores at least as
+//!    high as each of them does there. A fractional harmonic, a shared harmonic (3·BPFO ≈
+//!    2·BPFI in deep-groove bearings) or a sideband of the first fault does not count: a
+//!    strong fault's modulation products are weaker than the fault itself wherever they are,
+//!    so they fill another comb only in bands where the strong fault is stronger still. Two
+//!    faults whose impacts ring different resonances (an outer-race defect strikes the
+//!    housing directly, an inner-race or ball defect through the rolling elements) each
+//!    lead a band of their own, however unequal their margins over the whole record.
 
 use crate::diagnosis::{FaultKind, Verdict};
 use crate::methods::envelope::LineOffset;
@@ -109,6 +116,10 @@ pub struct FaultDecision {
     /// Its margin without the lines a stronger reported fault explains (equal to `margin`
     /// for the strongest fault).
     pub own_margin: f64,
+    /// Its margin without those lines in a band of its own: a band of the tree where,
+    /// without them, it scores at least as high as each stronger reported fault does there
+    /// (0 when no band does; equal to `margin` for the strongest fault).
+    pub own_band_margin: f64,
     /// Whether it is part of the verdict.
     pub reported: bool,
 }
@@ -128,10 +139,14 @@ pub struct Decision {
 
 /// Decides from the methods' evidence. `own_margin(method, weaker, stronger)` is the
 /// margin of `weaker` in `method` once the lines of `stronger` are removed (`None` when the
-/// method cannot say: the weaker fault then needs the other methods).
+/// method cannot say: the weaker fault then needs the other methods). `own_band(weaker,
+/// stronger)` is the largest margin of `weaker`, without those lines, over the bands of the
+/// band search where it then scores at least as high as `stronger` does there (`None` or
+/// below 1 when no band does).
 pub fn decide(
     methods: &[MethodEvidence],
     own_margin: impl Fn(Method, FaultKind, FaultKind) -> Option<f64>,
+    own_band: impl Fn(FaultKind, FaultKind) -> Option<f64>,
 ) -> Decision {
     let mut faults: Vec<FaultDecision> = FaultKind::ALL
         .into_iter()
@@ -154,6 +169,7 @@ pub fn decide(
                 method: best.0,
                 detected_by,
                 own_margin: best.1,
+                own_band_margin: best.1,
                 reported: false,
             }
         })
@@ -219,8 +235,14 @@ pub fn decide(
         }
         let kind = faults[i].kind;
         let own = support(kind, &reported);
+        // In a band of its own: the weakest over the reported faults.
+        let band = reported
+            .iter()
+            .map(|&a| own_band(kind, a).unwrap_or(0.0))
+            .fold(f64::INFINITY, f64::min);
         faults[i].own_margin = own;
-        if own >= 1.0 && own >= DOMINANCE * strongest.margin {
+        faults[i].own_band_margin = band;
+        if (own >= 1.0 && own >= DOMINANCE * strongest.margin) || band >= 1.0 {
             faults[i].reported = true;
             reported.push(kind);
         }
@@ -319,25 +341,57 @@ mod tests {
         ]);
         assert!((comb_consistency(&methods, FaultKind::Ball) - 1.3 / 20.0).abs() < 1e-12);
         assert!((comb_consistency(&methods, FaultKind::OuterRace) - 330.0 / 20.0).abs() < 1e-12);
-        let d = decide(&methods, |_, _, _| Some(0.0));
+        let d = decide(&methods, |_, _, _| Some(0.0), |_, _| None);
         assert_eq!(d.verdict, Verdict::OuterRace);
         // With no complete comb the larger margin stands, as before the rule.
         let methods = evidence(vec![
             fault(FaultKind::Ball, &[1.7, 1.3, 3000.0]),
             fault(FaultKind::OuterRace, &[1600.0, 3.0, 940.0]),
         ]);
-        assert_eq!(decide(&methods, |_, _, _| Some(0.0)).verdict, Verdict::Ball);
+        assert_eq!(
+            decide(&methods, |_, _, _| Some(0.0), |_, _| None).verdict,
+            Verdict::Ball
+        );
         // A fault that keeps its support wins whatever the combs.
         assert_eq!(
-            decide(&methods, |_, weak, _| Some(
-                if weak == FaultKind::OuterRace {
+            decide(
+                &methods,
+                |_, weak, _| Some(if weak == FaultKind::OuterRace {
                     5.0
                 } else {
                     0.0
-                }
-            ))
+                }),
+                |_, _| None
+            )
             .verdict,
             Verdict::OuterRace
         );
+    }
+
+    #[test]
+    fn a_weaker_fault_in_a_band_of_its_own_is_reported() {
+        // Outer race at margin 10, ball at 2 keeping 1.5 of its own without the outer
+        // race's lines: below a quarter of 10, so a modulation product by the first rule.
+        let methods = evidence(vec![
+            fault(FaultKind::OuterRace, &[120.0, 80.0]),
+            fault(FaultKind::Ball, &[30.0, 10.0]),
+        ]);
+        let own = |_, weak, _| Some(if weak == FaultKind::Ball { 1.5 } else { 10.0 });
+        let d = decide(&methods, own, |_, _| None);
+        assert_eq!(d.verdict, Verdict::OuterRace);
+        assert!((d.faults[1].own_margin - 1.5).abs() < 1e-12);
+        assert_eq!(d.faults[1].own_band_margin, 0.0);
+        // A band where the ball, without the outer race's lines, reaches its threshold and
+        // outscores the outer race there: both faults.
+        let d = decide(&methods, own, |weak, _| {
+            (weak == FaultKind::Ball).then_some(1.2)
+        });
+        assert_eq!(d.verdict, Verdict::Multiple);
+        assert!((d.faults[1].own_band_margin - 1.2).abs() < 1e-12);
+        // Such a band below the threshold is no support.
+        let d = decide(&methods, own, |weak, _| {
+            (weak == FaultKind::Ball).then_some(0.8)
+        });
+        assert_eq!(d.verdict, Verdict::OuterRace);
     }
 }

@@ -649,14 +649,52 @@ impl BearingDiagnosis {
             );
             Some((again.score - cost) / self.thresholds.get(method, weaker))
         };
-        let decision = decide(&methods, own);
-        let mut table: pieces::OwnTable = Vec::new();
+        // A band of its own: a band where the weaker fault, without the stronger one's
+        // lines, scores at least as high as the stronger one does there.
+        let own_band = |weaker: FaultKind, stronger: FaultKind| -> Option<f64> {
+            let (w, st) = (index(weaker)?, index(stronger)?);
+            let threshold = self.thresholds.get(Method::EnvelopeBands, weaker);
+            let (weak_search, strong_search) = (&searches[w], &searches[st]);
+            let mut best = 0.0f64;
+            for (b, spec) in bands.spectra.iter().enumerate() {
+                let strong_here = bands.scores[st][b];
+                // Taking lines away only lowers a score: a band where the weaker fault
+                // scores below the stronger one, or below the best so far, cannot count.
+                let weak_here = bands.scores[w][b];
+                if weak_here < strong_here || weak_here - bands.cost_bits <= best * threshold {
+                    continue;
+                }
+                let strong = score_fault_beside_shaft(
+                    spec,
+                    strong_search,
+                    shaft_lines,
+                    SHAFT_COMB_BITS,
+                    &[],
+                );
+                let excluded =
+                    explained_intervals(spec, strong_search, strong.fundamental_hz, self.slip);
+                let again = score_fault_beside_shaft(
+                    spec,
+                    weak_search,
+                    shaft_lines,
+                    SHAFT_COMB_BITS,
+                    &excluded,
+                );
+                if again.score >= strong_here {
+                    best = best.max((again.score - bands.cost_bits) / threshold);
+                }
+            }
+            Some(best)
+        };
+        let decision = decide(&methods, own, own_band);
+        let mut table = pieces::OwnTable::default();
         if own_table {
-            for m in pieces::ENVELOPE_METHODS {
-                for weak in FaultKind::ALL {
-                    for strong in FaultKind::ALL.into_iter().filter(|&k| k != weak) {
-                        table.push((m, weak, strong, own(m, weak, strong)));
+            for weak in FaultKind::ALL {
+                for strong in FaultKind::ALL.into_iter().filter(|&k| k != weak) {
+                    for m in pieces::ENVELOPE_METHODS {
+                        table.margins.push((m, weak, strong, own(m, weak, strong)));
                     }
+                    table.bands.push((weak, strong, own_band(weak, strong)));
                 }
             }
         }

@@ -49,9 +49,15 @@ pub struct Pieces {
     pub shown: usize,
 }
 
-/// One piece's own margins: (method, weaker, stronger, margin of the weaker without the
-/// stronger's lines), for the envelope methods and every ordered pair of faults.
-pub(crate) type OwnTable = Vec<(Method, FaultKind, FaultKind, Option<f64>)>;
+/// One piece's own margins, for every ordered pair of faults.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct OwnTable {
+    /// (method, weaker, stronger, margin of the weaker without the stronger's lines), for
+    /// the envelope methods.
+    pub margins: Vec<(Method, FaultKind, FaultKind, Option<f64>)>,
+    /// (weaker, stronger, margin of the weaker in a band of its own: `decide`'s `own_band`).
+    pub bands: Vec<(FaultKind, FaultKind, Option<f64>)>,
+}
 
 /// The envelope methods, whose scores combine.
 pub(crate) const ENVELOPE_METHODS: [Method; 2] = [Method::EnvelopeWhitened, Method::EnvelopeBands];
@@ -123,6 +129,7 @@ pub(crate) fn combine(pieces: Vec<(DiagnosisReport, OwnTable)>, seconds: f64) ->
             .iter()
             .map(|(_, table)| {
                 table
+                    .margins
                     .iter()
                     .find(|e| e.0 == method && e.1 == weaker && e.2 == stronger)
                     .and_then(|e| e.3)
@@ -131,7 +138,23 @@ pub(crate) fn combine(pieces: Vec<(DiagnosisReport, OwnTable)>, seconds: f64) ->
             .collect::<Option<Vec<f64>>>()?;
         Some(combined_bits(&bits) / t)
     };
-    let decision = decide(&methods, own);
+    // A band of its own in each piece (none: no evidence there, a p-value of 1).
+    let own_band = |weaker: FaultKind, stronger: FaultKind| -> Option<f64> {
+        let t = threshold(Method::EnvelopeBands, weaker)?;
+        let bits: Vec<f64> = pieces
+            .iter()
+            .map(|(_, table)| {
+                table
+                    .bands
+                    .iter()
+                    .find(|e| e.0 == weaker && e.1 == stronger)
+                    .and_then(|e| e.2)
+                    .map_or(0.0, |margin| margin * t)
+            })
+            .collect();
+        Some(combined_bits(&bits) / t)
+    };
+    let decision = decide(&methods, own, own_band);
     // The piece to show: where the decision's first fault scores highest in its method.
     let lead = decision.faults.first().map(|f| (f.method, f.kind));
     let score_in = |r: &DiagnosisReport| {
