@@ -220,11 +220,24 @@ pub fn read(path: &Path, format: Format, selection: &Selection) -> Result<Record
     Ok(recording)
 }
 
+/// The largest description read beside a recording (bytes); `machdiag simulate`'s is a
+/// few kilobytes.
+const MAX_DESCRIPTION_BYTES: u64 = 1 << 20;
+
 /// Whether `path` is a recording `machdiag simulate` wrote: a CSV or WAV file with the
 /// simulation's description (`machdiag.simulation/1`) beside it as `FILE.json`, whose
-/// columns are in m/s².
+/// columns are in m/s². Only a regular file of a description's size is read: the user did
+/// not name it, and a FIFO or device of that name would block the read, a large file is
+/// no description.
 fn simulated(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path.with_extension("json")) else {
+    let side = path.with_extension("json");
+    let Ok(meta) = std::fs::metadata(&side) else {
+        return false;
+    };
+    if !meta.is_file() || meta.len() > MAX_DESCRIPTION_BYTES {
+        return false;
+    }
+    let Ok(text) = std::fs::read_to_string(&side) else {
         return false;
     };
     serde_json::from_str::<serde_json::Value>(&text).is_ok_and(|v| {

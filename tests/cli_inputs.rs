@@ -328,6 +328,39 @@ fn the_figures_unit_comes_from_the_input_unless_given() {
     assert_eq!(waveform_axis(&sim, &sim_args), "acceleration (input units)");
 }
 
+#[cfg(unix)]
+#[test]
+fn a_fifo_beside_the_recording_is_not_read() {
+    // The simulation's description is looked for beside a recording (FILE.json) without
+    // the user naming it: a FIFO of that name, which no one writes, must not block the
+    // read (before: `diagnose` waited for a writer for ever).
+    let csv = temp("beside_fifo.csv");
+    let rows: String = outer_race_like().iter().map(|v| format!("{v}\n")).collect();
+    std::fs::write(&csv, rows).unwrap();
+    let fifo = std::path::Path::new(&csv).with_extension("json");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("mkfifo unavailable: skipped");
+        return;
+    }
+    let path = PathBuf::from(&csv);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let r = machdiag::input::read(
+            &path,
+            machdiag::input::Format::Csv,
+            &machdiag::input::Selection::default(),
+        );
+        let _ = tx.send(r.map(|rec| (rec.samples.len(), rec.unit)));
+    });
+    let got = rx.recv_timeout(std::time::Duration::from_secs(20));
+    std::fs::remove_file(&fifo).unwrap();
+    let (n, unit) = got.expect("read returns").expect("the CSV is read");
+    assert_eq!(n, outer_race_like().len());
+    assert_eq!(unit, None);
+}
+
 #[test]
 fn struct_fields_are_read_by_their_path() {
     // tests/fixtures/make_fixtures.py: the MFPT data set's layout, a struct `bearing` with the
