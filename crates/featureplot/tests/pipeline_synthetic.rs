@@ -8,6 +8,16 @@ use featureplot::{BearingKinematics, FaultKind, SyntheticBearing, Verdict};
 const FS: f64 = 12_000.0;
 const SHAFT: f64 = 29.95;
 
+/// The faults a report names.
+fn reported(r: &featureplot::pipeline::DiagnosisReport) -> Vec<FaultKind> {
+    r.decision
+        .faults
+        .iter()
+        .filter(|f| f.reported)
+        .map(|f| f.kind)
+        .collect()
+}
+
 fn diagnose(s: &SyntheticBearing, nominal_hz: f64) -> featureplot::pipeline::DiagnosisReport {
     let x = s.generate().expect("valid synthetic settings");
     BearingDiagnosis::new(s.kinematics, ShaftSpeed::nominal(nominal_hz))
@@ -72,13 +82,7 @@ fn two_faults_together_are_multiple() {
         .with_seed(5);
     let r = diagnose(&s, SHAFT * 1.02);
     assert_eq!(r.verdict(), Verdict::Multiple, "{:?}", r.decision);
-    let reported: Vec<FaultKind> = r
-        .decision
-        .faults
-        .iter()
-        .filter(|f| f.reported)
-        .map(|f| f.kind)
-        .collect();
+    let reported = reported(&r);
     assert!(reported.contains(&FaultKind::InnerRace) && reported.contains(&FaultKind::OuterRace));
 }
 
@@ -137,13 +141,7 @@ fn two_faults_that_ring_resonances_of_their_own_are_multiple() {
             );
         }
         let r = run(&add(&xa, &xb));
-        let reported: Vec<FaultKind> = r
-            .decision
-            .faults
-            .iter()
-            .filter(|f| f.reported)
-            .map(|f| f.kind)
-            .collect();
+        let reported = reported(&r);
         assert!(
             r.verdict() == Verdict::Multiple && reported.contains(&a) && reported.contains(&b),
             "{a:?} + {b:?}, seed {seed}, {t} s: {:?}",

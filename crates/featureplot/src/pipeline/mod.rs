@@ -620,6 +620,13 @@ impl BearingDiagnosis {
         }
         // 5. Decision.
         let index = |k: FaultKind| searches.iter().position(|s| s.kind == k);
+        // The weaker fault in `spec` without the lines the stronger fault explains at the
+        // fundamental the stronger fault shows there.
+        let without = |spec: &EnvelopeSpectrum, weak: &CombSearch, strong: &CombSearch| {
+            let s = score_fault_beside_shaft(spec, strong, shaft_lines, SHAFT_COMB_BITS, &[]);
+            let excluded = explained_intervals(spec, strong, s.fundamental_hz, self.slip);
+            score_fault_beside_shaft(spec, weak, shaft_lines, SHAFT_COMB_BITS, &excluded)
+        };
         let own = |method: Method, weaker: FaultKind, stronger: FaultKind| -> Option<f64> {
             let (spec, cost) = match method {
                 Method::EnvelopeWhitened => (&whole, 0.0),
@@ -634,19 +641,7 @@ impl BearingDiagnosis {
                 // no support of its own: the weaker fault needs an envelope method.
                 Method::FeaturePlot => return None,
             };
-            let strong_search = &searches[index(stronger)?];
-            let weak_search = &searches[index(weaker)?];
-            let strong =
-                score_fault_beside_shaft(spec, strong_search, shaft_lines, SHAFT_COMB_BITS, &[]);
-            let excluded =
-                explained_intervals(spec, strong_search, strong.fundamental_hz, self.slip);
-            let again = score_fault_beside_shaft(
-                spec,
-                weak_search,
-                shaft_lines,
-                SHAFT_COMB_BITS,
-                &excluded,
-            );
+            let again = without(spec, &searches[index(weaker)?], &searches[index(stronger)?]);
             Some((again.score - cost) / self.thresholds.get(method, weaker))
         };
         // A band of its own: a band where the weaker fault, without the stronger one's
@@ -664,22 +659,7 @@ impl BearingDiagnosis {
                 if weak_here < strong_here || weak_here - bands.cost_bits <= best * threshold {
                     continue;
                 }
-                let strong = score_fault_beside_shaft(
-                    spec,
-                    strong_search,
-                    shaft_lines,
-                    SHAFT_COMB_BITS,
-                    &[],
-                );
-                let excluded =
-                    explained_intervals(spec, strong_search, strong.fundamental_hz, self.slip);
-                let again = score_fault_beside_shaft(
-                    spec,
-                    weak_search,
-                    shaft_lines,
-                    SHAFT_COMB_BITS,
-                    &excluded,
-                );
+                let again = without(spec, weak_search, strong_search);
                 if again.score >= strong_here {
                     best = best.max((again.score - bands.cost_bits) / threshold);
                 }
