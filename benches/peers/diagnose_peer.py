@@ -532,13 +532,17 @@ def diagnose(x, fs, shaft_hz, g):
         return "healthy", margins
     by_kind = {s[0]: s for s in searches}
 
+    def without(sp, weak, strong):
+        """(the weaker fault's score in sp without the lines the stronger one explains at the
+        fundamental it shows there, the stronger one's score there)."""
+        s_score, f_strong = beside_shaft(sp, by_kind[strong], shaft_hz)[:2]
+        ex = explained(by_kind[strong], f_strong, sp)
+        return beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0], s_score
+
     def own(weak, strong):
         best = -np.inf
         for which, sp_i, c in (("whole", 0, 0.0), ("bands", margins[weak]["band"], cost)):
-            sp = spectra[sp_i]
-            f_strong = beside_shaft(sp, by_kind[strong], shaft_hz)[1]
-            ex = explained(by_kind[strong], f_strong, sp)
-            best = max(best, (beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0] - c) / THRESHOLD)
+            best = max(best, (without(spectra[sp_i], weak, strong)[0] - c) / THRESHOLD)
         return best
 
     def own_band(weak, strong):
@@ -546,9 +550,7 @@ def diagnose(x, fs, shaft_hz, g):
         bands where it then scores at least as high as the stronger fault (decision.rs)."""
         best = 0.0
         for sp in spectra:
-            s_score, f_strong = beside_shaft(sp, by_kind[strong], shaft_hz)[:2]
-            ex = explained(by_kind[strong], f_strong, sp)
-            w_score = beside_shaft(sp, by_kind[weak], shaft_hz, ex)[0]
+            w_score, s_score = without(sp, weak, strong)
             if w_score >= s_score:
                 best = max(best, (w_score - cost) / THRESHOLD)
         return best
@@ -681,6 +683,7 @@ def pairs(binary=None):
     """The verdicts on two faults together: equal impact trains of each pair of faults
     (python/tests/conftest.py's textbook model), in resonances of their own and in a shared
     one, 4 s at 12 kHz, noise 0.5 RMS."""
+    import json
     import subprocess
     import tempfile
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "python", "tests"))
@@ -709,7 +712,6 @@ def pairs(binary=None):
                         out = subprocess.run([binary, "diagnose", f.name, "--fs", str(fs),
                                               "--shaft-hz", str(fr), "--bearing", "skf-6205",
                                               "--json"], capture_output=True, text=True)
-                    import json
                     line += f", machdiag {json.loads(out.stdout)['verdict']}"
                 print(line, flush=True)
                 counts[own] = counts.get(own, 0) + (verdict == "multiple")
